@@ -1,0 +1,10 @@
+"""Validation: every physics check as a comparison against an independent reference.
+
+:func:`run_checks` runs the registered checks (:mod:`railvib.validation.checks`);
+:func:`build_report` writes them as an HTML page with figures (``railvib validation``,
+``make validation``). The test suite asserts that each check passes.
+"""
+
+from railvib.validation.check import CHECKS, CheckResult, Comparison, Curve, Plot, check, run_checks
+
+__all__ = ["CHECKS", "CheckResult", "Comparison", "Curve", "Plot", "check", "run_checks"]

@@ -1,0 +1,3 @@
+"""Validation checks of railvib: consistency of the two steps (being written)."""
+
+from __future__ import annotations

@@ -1,0 +1,3 @@
+"""Validation checks of railvib.propagation (being written)."""
+
+from __future__ import annotations

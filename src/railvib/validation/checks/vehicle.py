@@ -1,0 +1,3 @@
+"""Validation checks of railvib.vehicle (being written)."""
+
+from __future__ import annotations

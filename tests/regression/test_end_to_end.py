@@ -34,11 +34,11 @@ def test_every_output_is_written(default_run):
     for name in ("results.nc", "summary.csv", "report.html"):
         assert (output / name).stat().st_size > 0, name
     for figure in ("time_histories", "band_spectra", "velocity", "contact_force", "mobility",
-                   "band_level"):
+                   "band_level", "defects"):
         assert (output / "figures" / f"{figure}.png").stat().st_size > 5000, figure
     assert "PPV z [mm/s]" in stdout
     page = (output / "report.html").read_text()
-    assert page.count("data:image/png;base64,") >= 8 and "Indicators" in page
+    assert page.count("data:image/png;base64,") >= 9 and "Indicators" in page
     assert "as Fig. 6 of the method paper" in page
     rows = read_summary_csv(output / "summary.csv")
     assert {row["receiver"] for row in rows} == {"2 m", "4 m", "8 m", "16 m", "32 m"}
@@ -81,3 +81,21 @@ def test_regression_numbers(default_run):
             actual = results[name].values
         np.testing.assert_allclose(actual, values, rtol=1e-4,
                                    atol=1e-6 * np.max(np.abs(values)), err_msg=name)
+
+
+@pytest.mark.slow
+def test_the_report_loads_in_a_browser_and_shows_every_figure(default_run):
+    """The self-contained report, opened in headless Chromium: no script or console error, no
+    failed request (everything is embedded), and every figure decodes to a visible image."""
+    from browser import open_page
+
+    output, _ = default_run
+    page = open_page(output / "report.html")
+    assert page.errors == []
+    assert page.title.startswith("T2000 tram")
+    figures = sorted(p.stem for p in (output / "figures").glob("*.png"))
+    assert sorted(image["alt"] for image in page.images) == figures
+    for image in page.images:
+        assert image["complete"] and image["width"] > 100 and image["height"] > 100, image
+        assert image["shown"] > 0, image
+    assert {"Indicators", "Figures", "Scenario"} <= set(page.headings)

@@ -11,11 +11,13 @@ import xarray as xr
 
 from railvib.io import scenario_of, write_bytes_atomic, write_text_atomic
 from railvib.report import paper_figures
+from railvib.report.defect_figure import defect_figure
 from railvib.report.figures import figure_of, plottable, png_bytes
 
 CAPTIONS = {
     "time_histories": "vertical ground velocity at each receiver, with PPV and MTVV "
                       "(as Fig. 6 of the method paper)",
+    "defects": "the defects: rail-head profile and the wheel-centre trajectory over it",
     "band_spectra": "one-third-octave band spectra of the vertical velocity "
                     "(as Fig. 7 of the method paper)",
 }
@@ -49,8 +51,12 @@ def build_report(dataset: xr.Dataset, directory: str | Path, *, figures: bool = 
         if paper_figures.has_indicators(dataset):
             named = [("time_histories", lambda: paper_figures.time_histories(dataset)),
                      ("band_spectra", lambda: paper_figures.band_spectra(dataset)), *named]
+        named.append(("defects", lambda: defect_figure(dataset)))
         for name, draw in named:
-            data = png_bytes(draw())
+            figure = draw()
+            if figure is None:
+                continue
+            data = png_bytes(figure)
             write_bytes_atomic(directory / "figures" / f"{name}.png", data)
             encoded = base64.b64encode(data).decode()
             caption = html.escape(dataset[name].attrs.get("long_name", name)

@@ -1,0 +1,55 @@
+"""The figure of the scenario's defects: rail profile and wheel-centre trajectory of each."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from railvib.errors import RailvibError
+from railvib.io import scenario_of
+
+__all__ = ["defect_figure"]
+
+
+def defects_of(dataset: xr.Dataset) -> list:
+    """The defect objects of the scenario stored in `dataset`; a defect that cannot be rebuilt
+    here (a measured profile whose CSV file is not beside the results) is left out."""
+    from railvib import contact
+    from railvib.scenario.loading import scenario_from_dict
+
+    data = scenario_of(dataset)
+    if not data.get("defect"):
+        return []
+    scenario = scenario_from_dict(data)
+    defects = []
+    for section in scenario.defect:
+        try:
+            defects.append(contact.from_scenario(section))
+        except RailvibError:
+            continue
+    return defects
+
+
+def defect_figure(dataset: xr.Dataset):
+    """One panel per defect, or None when the results hold no scenario defect. The wheel radius
+    is the leading wheel's (variable ``wheel_radius`` of the results)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    defects = defects_of(dataset)
+    if not defects:
+        return None
+    if "wheel_radius" in dataset:
+        radius = float(np.asarray(dataset["wheel_radius"].values).ravel()[0])
+    else:  # results written before the wheel radius was stored: the scenario's vehicle
+        from railvib.scenario.loading import scenario_from_dict
+
+        vehicle = scenario_from_dict(scenario_of(dataset)).vehicle.to_model()
+        radius = float(np.asarray(vehicle.wheel_radius).ravel()[0])
+    fig, axes = plt.subplots(len(defects), 1, figsize=(7.0, 0.8 + 2.2 * len(defects)),
+                             layout="constrained", squeeze=False)
+    for ax, defect in zip(axes[:, 0], defects, strict=True):
+        defect.draw(ax, wheel_radius=radius)
+    return fig

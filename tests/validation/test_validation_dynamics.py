@@ -1,0 +1,44 @@
+"""The dynamics validation checks pass, and fail when a track kernel is broken."""
+
+from __future__ import annotations
+
+import pytest
+
+import railvib.track.assembly
+import railvib.validation.checks  # registers every check
+from railvib.validation.check import CHECKS
+
+KEYS = [k for k in CHECKS if k.startswith("dynamics.")]
+
+
+def failures(result) -> str:
+    return "\n".join(f"{c.quantity}: reference {c.reference:.6g}, computed {c.computed:.6g}, "
+                     f"error {c.error:.3g} > tolerance {c.tolerance:.3g}"
+                     for c in result.comparisons if not c.passed)
+
+
+def test_every_dynamics_check_is_registered():
+    assert set(KEYS) == {"dynamics.discrete_support_deflection", "dynamics.moving_load_winkler",
+                         "dynamics.hertz_drop", "dynamics.dipped_joint",
+                         "dynamics.time_step_convergence"}
+
+
+@pytest.mark.parametrize("key", KEYS)
+def test_check_passes(key):
+    result = CHECKS[key]()
+    assert result.key == key and result.module == "dynamics"
+    assert result.reference and result.note and result.plots and result.comparisons
+    assert result.passed, failures(result)
+
+
+@pytest.mark.parametrize("key", ["dynamics.discrete_support_deflection",
+                                 "dynamics.moving_load_winkler"])
+def test_a_rail_element_one_percent_too_stiff_fails_its_check(monkeypatch, key):
+    # EI 1 % too high: the deflection under the load falls by ~0.25 %, beyond 1e-8 (static)
+    # and 5e-4 (moving)
+    original = railvib.track.assembly.element_stiffness
+    monkeypatch.setattr(railvib.track.assembly, "element_stiffness",
+                        lambda **kwargs: 1.01 * original(**kwargs))
+    result = CHECKS[key]()
+    assert not result.passed
+    assert not result.comparisons[0].passed

@@ -1,6 +1,7 @@
 # railvib: the two commands of the README, plus a few helpers.
 #   make demo   creates .venv, installs railvib with its test extras, runs the default assessment
 #   make test   creates .venv if needed and runs the whole test suite
+#   make validation  builds the validation report in docs/validation (index.html, figures)
 
 # python3.13 from PATH, or from pyenv where it is installed but not the active version.
 PYTHON ?= $(shell command -v python3.13 >/dev/null 2>&1 && python3.13 -c 'import sys' >/dev/null 2>&1 \
@@ -26,6 +27,9 @@ test: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
+
+validation: $(STAMP)
+	$(BIN)/railvib validation -o docs/validation
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py

@@ -23,7 +23,7 @@ def test_version():
 
 def test_help_everywhere():
     for command in ([], ["run"], ["validate"], ["init"], ["library"], ["schema"], ["report"],
-                    ["cache"], ["cache", "info"], ["cache", "clear"]):
+                    ["cache"], ["cache", "info"], ["cache", "clear"], ["validation"]):
         result = runner.invoke(app, [*command, "--help"])
         assert result.exit_code == 0, command
         assert "Usage:" in result.stdout
@@ -66,14 +66,15 @@ def test_schema_is_json_schema():
 
 
 def test_run_stops_at_a_step_not_built_yet_and_writes_nothing(tmp_path):
-    """The moving source needs wavenumber-domain mobilities that the track/soil module does not
-    expose yet: run says so (exit code 3) and leaves no output folder."""
-    text = default_scenario_text().replace('source_model = "fixed"', 'source_model = "moving"')
-    path = tmp_path / "moving.toml"
+    """The vehicle/track interaction is built for ballasted track only: on an embedded (slab)
+    track run says so (exit code 3) and leaves no output folder."""
+    text = default_scenario_text().replace('preset = "ballasted_tram_54e1"',
+                                           'preset = "embedded_tram_grooved"')
+    path = tmp_path / "slab.toml"
     path.write_text(text)
     result = runner.invoke(app, ["run", str(path), "-o", str(tmp_path / "out")])
     assert result.exit_code == 3, result.stderr
-    assert result.stderr.startswith("railvib: not implemented yet: moving source")
+    assert result.stderr.startswith("railvib: not implemented yet: vehicle/track interaction")
     assert "no result was written" in result.stderr
     assert not (tmp_path / "out").exists()
 

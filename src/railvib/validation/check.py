@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["CHECKS", "CheckResult", "Comparison", "Curve", "Plot", "check", "run_checks"]
+__all__ = ["CHECKS", "CheckResult", "Comparison", "Curve", "Plot", "check"]
 
 
 @dataclass(frozen=True)
@@ -99,20 +99,3 @@ def check(key: str) -> Callable[[Callable[[], CheckResult]], Callable[[], CheckR
         return function
 
     return register
-
-
-def run_checks(keys=None, *, progress: Callable[[str], None] | None = None) -> list[CheckResult]:
-    """Run the registered checks (all, or those whose key starts with one of `keys`)."""
-    import time
-
-    from railvib.validation import checks  # noqa: F401  (registers every check)
-
-    selected = [k for k in CHECKS if keys is None or any(k.startswith(p) for p in keys)]
-    results = []
-    for key in selected:
-        if progress is not None:
-            progress(key)
-        start = time.perf_counter()
-        result = CHECKS[key]()
-        results.append(CheckResult(**{**result.__dict__, "wall_s": time.perf_counter() - start}))
-    return results

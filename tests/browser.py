@@ -56,6 +56,9 @@ def open_page(path: Path) -> LoadedPage:
                     if message.type == "error" else None)
             page.on("requestfailed", lambda request: errors.append(f"failed: {request.url}"))
             page.goto(path.resolve().as_uri(), wait_until="load")
+            # lazily loaded figures load only when scrolled to: load and decode every one now
+            page.evaluate("""() => Promise.all(Array.from(document.images).map(i => {
+                i.loading = "eager"; return i.decode().catch(() => null); }))""")
             images = page.evaluate("""() => Array.from(document.images).map(i => ({
                 alt: i.alt, complete: i.complete, width: i.naturalWidth,
                 height: i.naturalHeight, shown: i.getBoundingClientRect().width}))""")

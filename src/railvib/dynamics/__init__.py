@@ -3,6 +3,7 @@
 Modules:
 
 ``kernel``    the compiled Newmark loop with Newton iterations on the contact forces
+``compliance`` the rows of the inverse track matrix at the rail, kept in windows
 ``static``    the static equilibrium the loop starts from
 ``timestep``  :func:`maximum_time_step` from the contact stiffness and the defects
 ``simulate``  :func:`simulate`: the passage, labelled as an xarray Dataset (``result``)

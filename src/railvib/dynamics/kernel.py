@@ -8,14 +8,22 @@ damping). Track (linear, constant matrices):
           + \tfrac{4}{\Delta t^2} M,\quad p_n = M(\tfrac{4}{\Delta t^2}u_n + \tfrac4{\Delta t}
           \dot u_n + \ddot u_n) + C(\tfrac2{\Delta t} u_n + \dot u_n),
 
-with A factored once (skyline Cholesky). Writing :math:`u_{n+1} = A^{-1}p_n + A^{-1}\sum N_i
-F_i`, the rail displacement under wheel i is :math:`z_i = N_i^T A^{-1} p_n + \sum_j G_{ij}
-F_j` with the dynamic compliance :math:`G_{ij} = N_i^T A^{-1} N_j`, read from the rows of
-:math:`A^{-1}` of the rail degrees of freedom (computed once, ``rail_inverse``, shape (n_rail,
-n_dof)); the same rows give the response to the converged forces, so each step costs one
-skyline product (M and C together) and one skyline solve. Vehicle (nonlinear, compiled by
-:mod:`railvib.vehicle`): :math:`M_v(q)\ddot q = f(q, \dot q, F)`. The unknowns of each step,
-the vehicle accelerations and the contact forces, solve
+with A factored once (Cholesky). Writing
+:math:`u_{n+1} = A^{-1}p_n + A^{-1}\sum N_i F_i`, the rail displacement under wheel i is
+:math:`z_i = N_i^T A^{-1} p_n + \sum_j G_{ij} F_j` with the dynamic compliance
+:math:`G_{ij} = N_i^T A^{-1} N_j`, read from the rows of :math:`A^{-1}` at the rail degrees of
+freedom (computed once); the same rows add the response to the converged forces. Those rows
+fall off within a few metres of their dof, so they are kept in windows of consecutive dofs
+(:mod:`railvib.dynamics.compliance`: the entries dropped are below 1e-18 of each row's peak,
+the results are those of the full rows to round-off). Each step costs one product
+:math:`M x + C y` over the true nonzeros of both matrices (:mod:`railvib.track.symmetric`),
+one solve of the twisted factor of A (:mod:`railvib.track.twisted`: the left and right halves
+of the track substituted side by side, the columns of a rail node in pairs), and
+``4 n_wheel`` window updates; nothing is allocated inside the loop, and the history vectors of
+the next step are formed in the same pass as the Newmark update.
+
+Vehicle (nonlinear, compiled by :mod:`railvib.vehicle`): :math:`M_v(q)\ddot q = f(q, \dot q,
+F)`. The unknowns of each step, the vehicle accelerations and the contact forces, solve
 
 .. math:: M_v(q)\ddot q - f = 0, \qquad F_i - K_{Hz}\langle\delta_i\rangle^{3/2} = 0,
           \qquad \delta_i = z^w_i(q) - z^0_i - z_i + r_i(y_i),
@@ -40,6 +48,7 @@ z^w    position         wheel contact point height (vehicle), z down          m
 z^0    reference        contact point height on the rigid level rail          m
 N      shape            consistent load vector of the contact point           -, m
 G      compliance       dynamic compliance of the rail at the contacts        m/N
+A⁻¹_r  rail_window      rows of A^{-1} at the rail dofs, in windows           m/N, 1/N
 W      jacobian         d z^w / d q                                           -
 B      force_jacobian   d f / d F                                             -
 H'     slope            dF/dδ of the Hertz law                                N/m
@@ -49,11 +58,12 @@ H'     slope            dF/dδ of the Hertz law                                N
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, types
+from numba import njit, types, uint64
 
 from railvib.contact.hertz import hertz_force_and_slope
 from railvib.track.beam import shape_functions
-from railvib.track.skyline import multiply_add_pair, solve
+from railvib.track.symmetric import multiply_pair
+from railvib.track.twisted import solve_twisted
 
 BETA, GAMMA = 0.25, 0.5
 """Newmark parameters of the average acceleration rule."""
@@ -104,8 +114,9 @@ _I1, _I2, _F, _I = types.int64[::1], types.int64[:, ::1], types.float64, types.i
 SIGNATURE = types.int64(
     MASS_AND_FORCE, WHEEL_CONTACT, _A1, _A1,
     _A1, _A1, _A1, _A2, _A2, _A1,
-    _A1, _I1, _I1, _A1, _A1, _I2, _F, _F,
-    _A1, _A1, _A1, _A2, _I1,
+    _A1, _I1, _I1, _I1, _A1, _I1, _I1, _I1, _I, _I, _A2, _I, _A2, _I, _A2,
+    _I1, _I1, _A1, _A1, _A1, _A1, _I2, _F, _F,
+    _A1, _A1, _A1, _A2, _I1, _I1,
     _A1, _A2, _F, _F,
     _A1, _F, _F, _I, _A1,
     _I2, _A2, _F, _I,
@@ -117,8 +128,11 @@ functions, numba caches the compiled loop on disk like any other."""
 @njit(SIGNATURE, cache=True)
 def integrate(mass_and_force, wheel_contact, params, laws,
               q, qdot, qddot, effective_inverse, force_jacobian, reference,
-              factor, top, start, mass, damping, element_dofs, element_length, y_track,
-              u, udot, uddot, rail_inverse, rail_index,
+              lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, n_left, n_separator,
+              border_left, left_row, border_right, right_row, separator,
+              column_start, row_index, mass_upper, damping_upper,
+              mass_diagonal, damping_diagonal, element_dofs, element_length, y_track,
+              u, udot, uddot, rail_window, window_start, rail_index,
               hertz, irregularity, grid_start, grid_spacing,
               wheel_start, speed, dt, n_step, force,
               record_dofs, record_coefficients, tolerance, max_iterations,
@@ -141,8 +155,8 @@ def integrate(mass_and_force, wheel_contact, params, laws,
     x = np.empty(n)
     yv = np.empty(n)
     p = np.empty(n)
-    ufree = np.empty(n)
     unew = np.empty(n)
+    width = rail_window.shape[1]
     shapes = np.empty((n_w, 4))
     dofs = np.empty((n_w, 4), dtype=np.int64)
     zfree = np.empty(n_w)
@@ -168,6 +182,9 @@ def integrate(mass_and_force, wheel_contact, params, laws,
     scale = max(np.max(np.abs(force)), 1.0)
     failures = 0
     n_rec = record_dofs.shape[0]
+    for j in range(n):
+        x[j] = c0 * u[j] + c2 * udot[j] + uddot[j]
+        yv[j] = c1 * u[j] + udot[j]
 
     for step in range(n_step + 1):
         t = step * dt
@@ -184,24 +201,27 @@ def integrate(mass_and_force, wheel_contact, params, laws,
             r[i] = (1.0 - w) * irregularity[i, k] + w * irregularity[i, k + 1]
         if step > 0:
             # -- track history and free response ------------------------------------------
-            for j in range(n):
-                x[j] = c0 * u[j] + c2 * udot[j] + uddot[j]
-                yv[j] = c1 * u[j] + udot[j]
-                p[j] = 0.0
-            multiply_add_pair(mass, damping, top, start, x, yv, p)
-            solve(factor, top, start, p, ufree)
+            multiply_pair(column_start, row_index, mass_upper, damping_upper, mass_diagonal,
+                          damping_diagonal, x, yv, p)
+            solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, n_left,
+                          n_separator, border_left, left_row, border_right, right_row,
+                          separator, p, unew)                 # the free response
             for i in range(n_w):
                 s = 0.0
                 for a in range(4):
-                    s += shapes[i, a] * ufree[dofs[i, a]]
+                    s += shapes[i, a] * unew[dofs[i, a]]
                 zfree[i] = s
-                for j in range(n_w):
+                for j in range(i, n_w):                       # G is symmetric
                     s = 0.0
                     for a in range(4):
-                        ra = rail_index[dofs[i, a]]
+                        ra = uint64(rail_index[dofs[i, a]])
+                        w0 = window_start[ra]
                         for b in range(4):
-                            s += shapes[i, a] * shapes[j, b] * rail_inverse[ra, dofs[j, b]]
+                            k = dofs[j, b] - w0
+                            if 0 <= k < width:
+                                s += shapes[i, a] * shapes[j, b] * rail_window[ra, uint64(k)]
                     G[i, j] = s
+                    G[j, i] = s
             # -- vehicle predictor and Newton iterations ----------------------------------
             for j in range(n_v):
                 q_star[j] = q[j] + dt * qdot[j] + bdt2 * qddot[j]
@@ -263,20 +283,21 @@ def integrate(mass_and_force, wheel_contact, params, laws,
                 failures += 1
             out_iterations[step] = iteration
             # -- track update with the converged forces -----------------------------------
-            for j in range(n):
-                unew[j] = ufree[j]
             for i in range(n_w):
                 for a in range(4):
-                    row = rail_index[dofs[i, a]]
+                    row = uint64(rail_index[dofs[i, a]])
                     c = shapes[i, a] * force[i]
-                    for j in range(n):
-                        unew[j] += c * rail_inverse[row, j]
+                    w0 = uint64(window_start[row])
+                    for k in range(uint64(width)):             # unsigned: no wraparound
+                        unew[w0 + k] += c * rail_window[row, k]
             for j in range(n):
                 du = unew[j] - u[j]
                 a_new = c0 * du - c2 * udot[j] - uddot[j]
                 udot[j] = c1 * du - udot[j]
                 uddot[j] = a_new
                 u[j] = unew[j]
+                x[j] = c0 * unew[j] + c2 * udot[j] + a_new          # history of the next step
+                yv[j] = c1 * unew[j] + udot[j]
             for j in range(n_v):
                 q[j] = q_star[j] + bdt2 * a1[j]
                 qdot[j] = v_star[j] + gdt * a1[j]

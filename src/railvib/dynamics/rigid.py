@@ -10,9 +10,10 @@ from __future__ import annotations
 import numpy as np
 
 from railvib.dynamics import kernel
-from railvib.track import skyline
 from railvib.track.assembly import assemble_track
 from railvib.track.support import Foundation, OneRailTrack
+from railvib.track.symmetric import upper_pair
+from railvib.track.twisted import twisted_factor
 
 
 def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed, time_step,
@@ -43,7 +44,6 @@ def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed
     model = assemble_track(track, Foundation(mass=1.0, stiffness=1.0, damping=0.0),
                            y_start=grid[0] - 0.5, n_sleeper=2, elements_per_bay=1)
     A = model.stiffness + 2 / dt * model.damping + 4 / dt**2 * model.mass
-    factor = skyline.factor(model.skyline(A), model.top, model.start)
     rail = model.rail_dofs
     rail_index = -np.ones(model.n_dof, dtype=np.int64)
     rail_index[rail] = np.arange(rail.size)
@@ -54,6 +54,7 @@ def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed
     jac = np.ascontiguousarray(np.stack(
         [vehicle.mass_matrix_and_force(q, zero, np.eye(force.size)[i])[1] - base
          for i in range(force.size)], axis=1))
+    product = upper_pair(model.mass, model.damping)
     n_t, n_w = n_step + 1, force.size
     outs = [np.zeros((n_w, n_t)) for _ in range(4)]
     iterations = np.zeros(n_t, dtype=np.int64)
@@ -61,11 +62,13 @@ def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed
     kernel.integrate(
         c.mass_matrix_and_force, c.wheel_contact, c.params, c.laws, q, qdot, qddot,
         effective_inverse, jac, np.ascontiguousarray(vehicle.contact_reference, dtype=float),
-        factor, model.top, model.start, model.skyline(model.mass), model.skyline(model.damping),
+        *twisted_factor(A).arrays(),
+        *product,
         model.element_dofs, model.element_length, model.y_start, np.zeros(model.n_dof),
-        np.zeros(model.n_dof), np.zeros(model.n_dof), np.zeros((rail.size, model.n_dof)),
-        rail_index, hertz, np.ascontiguousarray(irregularity, dtype=float), float(grid[0]),
-        float(grid[1] - grid[0]), np.ascontiguousarray(wheel_start, dtype=float), float(speed),
+        np.zeros(model.n_dof), np.zeros(model.n_dof), np.zeros((rail.size, 1)),
+        np.zeros(rail.size, dtype=np.int64), rail_index, hertz,
+        np.ascontiguousarray(irregularity, dtype=float), float(grid[0]), float(grid[1] - grid[0]),
+        np.ascontiguousarray(wheel_start, dtype=float), float(speed),
         dt, int(n_step), force, np.zeros((0, 3), dtype=np.int64), np.zeros((0, 6)),
         1e-10, 50, outs[0], outs[1], outs[2], outs[3], iterations, np.zeros((0, 3, n_t)))
     return dt * np.arange(n_t), outs[0], outs[1], iterations

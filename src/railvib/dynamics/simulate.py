@@ -17,13 +17,15 @@ import xarray as xr
 
 from railvib.contact.hertz import hertz_constant as hertz_from_radii
 from railvib.contact.trajectory import irregularities
-from railvib.dynamics import kernel
+from railvib.dynamics import compliance, kernel
 from railvib.dynamics.static import static_equilibrium
 from railvib.dynamics.timestep import _as_list, maximum_time_step
 from railvib.errors import InputError
 from railvib.track import skyline
 from railvib.track.assembly import assemble_track, elements_per_bay
 from railvib.track.support import Foundation, OneRailTrack, lysmer_foundation
+from railvib.track.symmetric import upper_pair
+from railvib.track.twisted import twisted_factor
 
 RUN_IN = 1.5
 """Distance [m] the front wheel travels before the first defect, and the rear wheel after it."""
@@ -115,7 +117,14 @@ def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time
     rail = model.rail_dofs
     rail_index = -np.ones(model.n_dof, dtype=np.int64)
     rail_index[rail] = np.arange(rail.size)
-    rail_inverse = _rail_inverse(factor_values, model, rail)
+    try:
+        rail_window, window_start = compliance.rail_inverse_windows(
+            factor_values, model.top, model.start, rail, tolerance=compliance.WINDOW_TOLERANCE)
+    except ValueError as error:
+        raise InputError("track_end", model.y_end, f"a shorter passage: {error}",
+                         unit="m") from None
+    product = upper_pair(model.mass, model.damping)        # M x + C y in the loop
+    twisted = twisted_factor(A)                            # its solves
 
     M_v, C_v, K_v = vehicle.linearize()
     effective_inverse = np.ascontiguousarray(np.linalg.inv(
@@ -143,9 +152,8 @@ def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time
         compiled.params, compiled.laws, q, np.zeros_like(q), np.zeros_like(q),
         effective_inverse, force_jacobian, np.ascontiguousarray(vehicle.contact_reference,
                                                                 dtype=float),
-        factor_values, model.top, model.start, model.skyline(model.mass),
-        model.skyline(model.damping), model.element_dofs, model.element_length, model.y_start,
-        u, np.zeros_like(u), np.zeros_like(u), rail_inverse, rail_index,
+        *twisted.arrays(), *product, model.element_dofs, model.element_length, model.y_start,
+        u, np.zeros_like(u), np.zeros_like(u), rail_window, window_start, rail_index,
         hertz, np.ascontiguousarray(irregularity), float(grid[0]), float(grid[1] - grid[0]),
         wheel_start, speed, dt, n_step, F, dofs, np.ascontiguousarray(coefficients),
         NEWTON_TOLERANCE, 30, out["force"], out["wheel"], out["rail"], out["irregularity"],
@@ -162,23 +170,6 @@ def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time
         record=record, static_load=static_load, wheel_start=wheel_start, speed=speed, dt=dt,
         hertz=hertz, failures=int(failures), track_start=y_first, track_end=y_last,
         loop_seconds=loop_seconds)
-
-
-def _rail_inverse(factor_values, model, rail) -> np.ndarray:
-    """The rows of A^{-1} of the rail dofs (n_rail, n_dof) (A is symmetric: its columns)."""
-    n = model.n_dof
-    if rail.size * n * 8 > 2e9:
-        raise InputError("track_end", model.y_end, "a shorter passage: the rail rows of the "
-                         "inverse track matrix would exceed 2 GB", unit="m")
-    out = np.empty((rail.size, n))
-    e = np.zeros(n)
-    x = np.empty(n)
-    for k, dof in enumerate(rail):
-        e[dof] = 1.0
-        skyline.solve(factor_values, model.top, model.start, e, x)
-        out[k] = x
-        e[dof] = 0.0
-    return out
 
 
 def _foundation(track, soil, foundation) -> Foundation:

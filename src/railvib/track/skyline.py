@@ -10,7 +10,11 @@ only to their neighbours, and only the foundation masses reach one sleeper bay b
 The Cholesky factor :math:`A = U^T U` keeps the envelope (no fill outside it), so the factor is
 stored in the same layout (with reciprocal diagonal entries) and a solve costs two passes over
 the envelope. scipy has no envelope
-solver that numba can call, so the three loops are written here.
+solver that numba can call, so the loops are written here.
+
+:func:`column_pairs` groups consecutive columns with the same top (the w and θ columns of a rail
+node) for the solves of the time loop (:mod:`.twisted`), which take them together: the rows
+above them are read once and the two recurrences interleave.
 
 Notation
 --------
@@ -19,6 +23,7 @@ A       values      matrix entries, column envelope                     any
 U       factor      upper Cholesky factor, same layout                  any
 top     top         first stored row of each column, shape (n,)         -
 start   start       offset of each column in values, shape (n + 1,)     -
+groups  groups      first column of each pair or single, (n_group + 1,) -
 ======  ==========  ==================================================  =====
 """
 
@@ -133,3 +138,15 @@ def multiply_add_pair(a_values, b_values, top, start, x, z, y):
             y[i] += a * xj + b * zj
             s += a * x[i] + b * z[i]
         y[j] += s
+
+
+def column_pairs(top: np.ndarray) -> np.ndarray:
+    """``groups`` (n_group + 1,) int64: the first column of each group, then n; a group is two
+    consecutive columns with the same top, or one column (module docstring)."""
+    n = top.size
+    groups = [0]
+    j = 0
+    while j < n:
+        j += 2 if j + 1 < n and top[j + 1] == top[j] else 1
+        groups.append(j)
+    return np.array(groups, dtype=np.int64)

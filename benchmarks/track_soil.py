@@ -1,6 +1,9 @@
 """Track/soil costs: transfer mobilities at 6 receivers (2 to 32 m) x 200 frequencies
 (1-250 Hz) on a 3-layer soil, from an empty cache and from the cache, with the split by stage
-(Green's-function tables, interface flexibility, solve, radiated field and k_y integration)."""
+(Green's-function tables, k_x grids, interface flexibility, solve, track equations, radiated
+field and the rest of the k_y integration), the peak memory of the whole computation
+(tracemalloc, numpy buffers included), and the wavenumber-domain mobilities of the moving
+source on a 500 k_y x 20 frequency grid."""
 
 from __future__ import annotations
 
@@ -22,6 +25,7 @@ from railvib.track_soil import (
     mobility,
     track_from_values,
     transfer_mobility_dataset,
+    transfer_mobility_wavenumber,
 )
 
 FREQUENCY = np.linspace(1.0, 250.0, 200)
@@ -72,6 +76,8 @@ def run() -> list[dict]:
         # microseconds per call); it fills the cache
         stages = _Stages()
         stages.wrap(mobility, "green_table", "Green's-function tables")
+        stages.wrap(mobility.itf, "interface_grid", "k_x grids and Filon weights (interface)")
+        stages.wrap(mobility, "receiver_grid", "k_x grids and Filon weights (receivers)")
         stages.wrap(interface, "flexibility_rows", "interface flexibility (k_x integrals)")
         stages.wrap(interface, "solve_interface", "interface solve (footprint stiffness)")
         stages.wrap(coupled, "track_response", "track equations")
@@ -101,12 +107,21 @@ def run() -> list[dict]:
     rows.append({"stage": "achieved k_y accuracy (estimate)", "size": size,
                  "wall_s": 0.0, "throughput": float(data.attrs["ky_relative_error"]),
                  "unit": "relative error", "peak_mb": None})
-    # peak memory of the computation, on a tenth of the frequencies
+    # peak memory of the whole computation (a traced run: tracemalloc slows it a little)
+    _, peak, _ = measure(lambda: transfer_mobility_dataset(track, soil, FREQUENCY, RECEIVERS,
+                                                           cache=False), repeat=0)
+    rows.append({"stage": "peak memory, empty cache (traced run)", "size": size,
+                 "wall_s": 0.0, "throughput": None, "unit": "", "peak_mb": peak})
+    # the moving source's wavenumber-domain mobilities
+    wavenumber = np.linspace(0.0, 10.0, 500)
     few = FREQUENCY[::10]
-    wall, peak, _ = measure(lambda: transfer_mobility_dataset(track, soil, few, RECEIVERS,
-                                                              cache=False), repeat=1)
-    rows.append({"stage": "transfer mobilities, 20 frequencies (memory)",
-                 "size": f"{RECEIVERS.shape[0]} receivers x {few.size} frequencies",
-                 "wall_s": wall, "throughput": RECEIVERS.shape[0] * few.size / wall,
-                 "unit": "mobilities/s", "peak_mb": peak})
+    receivers_xz = RECEIVERS[:, [0, 2]]
+    wall, peak, _ = measure(lambda: transfer_mobility_wavenumber(
+        track, soil, few, receivers_xz, wavenumber, cache=False), repeat=1)
+    n_pairs = wavenumber.size * few.size
+    rows.append({"stage": "wavenumber-domain mobilities (moving source)",
+                 "size": f"{RECEIVERS.shape[0]} receivers x {wavenumber.size} k_y x "
+                         f"{few.size} frequencies",
+                 "wall_s": wall, "throughput": n_pairs / wall, "unit": "(k_y, f) pairs/s",
+                 "peak_mb": peak})
     return rows

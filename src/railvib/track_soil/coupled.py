@@ -46,7 +46,8 @@ CHUNK_ELEMENTS = 2_000_000
 class CoupledIntegrand:
     """``self(i_frequency, k_y)`` -> integrand (n_point, 1 + 3 n_receiver): the rail
     displacement at the loaded rail, then (x, y, z) at each receiver, with the factors of the
-    inverse transform over k_y ≥ 0 included. With `table` None the base is rigid."""
+    inverse transform over k_y ≥ 0 included; :meth:`transform` gives the same responses
+    without those factors. With `table` None the base is rigid."""
 
     def __init__(self, track, frequency, *, load: str, table: GreenTable | None = None,
                  grid: itf.InterfaceGrid | None = None, receivers=None,
@@ -61,14 +62,25 @@ class CoupledIntegrand:
         self.n_component = 1 + 3 * self.receivers.shape[0]
 
     def __call__(self, i_freq, ky):
+        return self._chunked(i_freq, ky, factors=True)
+
+    def transform(self, i_freq, ky):
+        """The wavenumber-domain responses themselves, ``ũ(k_y)`` per unit force (no factor of
+        the inverse transform): shape (n_point, 1 + 3 n_receiver), the loaded rail's ũ, then
+        (x, y, z) at each receiver [m²/N]. Any sign of k_y."""
+        return self._chunked(i_freq, ky, factors=False)
+
+    def _chunked(self, i_freq, ky, *, factors):
         out = np.empty((i_freq.size, self.n_component), dtype=complex)
         if self.table is None:
-            out[:] = self._rail(track_response(self.track, ky, self.omega[i_freq]))
+            rail = self._rail(track_response(self.track, ky, self.omega[i_freq]))
+            out[:] = rail / np.pi if factors else rail
             return out
+        evaluate = self._evaluate if factors else self._transform
         for freqs, index in frequency_chunks(i_freq, self._nodes_per_pair()):
             valid = index >= 0
             safe = np.where(valid, index, index.max())
-            out[index[valid]] = self._evaluate(freqs, ky[safe])[valid]
+            out[index[valid]] = evaluate(freqs, ky[safe])[valid]
         return out
 
     def _nodes_per_pair(self):
@@ -78,17 +90,35 @@ class CoupledIntegrand:
         return n
 
     def _rail(self, response):
+        """ũ of the loaded rail [m²/N], shape (n_component,) padded: (n_pair, n_component)."""
         if self.load == "both_rails":
             rail = response.rail_symmetric
         else:
             rail = 0.5 * (response.rail_symmetric + response.rail_antisymmetric)
         out = np.zeros((rail.size, self.n_component), dtype=complex)
-        out[:, 0] = rail / np.pi
+        out[:, 0] = rail
         return out
 
     def _evaluate(self, freqs, ky):
         """Integrand for a chunk: freqs (n_q,) frequency indices, ky (n_q, n_p); returns
-        (n_q, n_p, n_component)."""
+        (n_q, n_p, n_component): ũ times cos(k_y y_r)/π, and −i sin(k_y y_r)/π for u_y."""
+        out = self._transform(freqs, ky)
+        out[..., 0] /= np.pi
+        n_receiver = self.receivers.shape[0]
+        if n_receiver == 0:
+            return out
+        field = out[..., 1:].reshape(*ky.shape, n_receiver, 3)
+        y = self.receivers[:, 1]
+        cos = np.cos(ky[..., None] * y) / np.pi
+        sin = np.sin(ky[..., None] * y) / np.pi
+        field[..., 0] *= cos
+        field[..., 1] *= -1j * sin
+        field[..., 2] *= cos
+        return out
+
+    def _transform(self, freqs, ky):
+        """ũ for a chunk: freqs (n_q,) frequency indices, ky (n_q, n_p); returns
+        (n_q, n_p, n_component) [m²/N]."""
         n_q, n_p = ky.shape
         omega = self.omega[freqs][:, None]
         rows = itf.flexibility_rows(self.table, self.grid, freqs, ky)
@@ -104,12 +134,6 @@ class CoupledIntegrand:
             tractions = 0.5 * (tractions + soil.traction_rocking * response.base_rocking[:, None])
         field = radiated_field(self.table, self.receiver_grid, self.receiver_tables, freqs, ky,
                                tractions.reshape(n_q, n_p, -1))
-        y = self.receivers[:, 1]
-        cos = np.cos(ky[..., None] * y) / np.pi
-        sin = np.sin(ky[..., None] * y) / np.pi
-        field[..., 0] *= cos
-        field[..., 1] *= -1j * sin
-        field[..., 2] *= cos
         out[..., 1:] = field.reshape(n_q, n_p, 3 * n_receiver)
         return out
 

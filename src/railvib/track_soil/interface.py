@@ -19,7 +19,8 @@ The footprint is rigid across the track (vertical motion u_b, rocking φ_b; elem
 u_b + x_j φ_b), so the soil acts on the track through the 2x2 (diagonal, by symmetry)
 stiffness S = Δ Φᵀ F⁻¹ Φ, Φ = [1, x_j]: S_v = Δ 1ᵀF⁻¹1 [N/m²], S_θ = Δ xᵀF⁻¹x [N m/m], and
 the tractions are t = F⁻¹1 u_b + F⁻¹x φ_b. The symmetric and antisymmetric halves of the
-mesh are solved separately (two systems of size n_e/2).
+mesh are solved separately (two systems of size n_e/2, by compiled Gaussian elimination with
+partial pivoting, one pair per thread).
 
 Notation
 --------
@@ -36,9 +37,10 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numba as nb
 import numpy as np
 
-from railvib.track_soil.green_table import KAPPA_SPLIT, MIN_DAMPING, GreenTable, green_on_grid
+from railvib.track_soil.green_table import KAPPA_SPLIT, MIN_DAMPING, GreenTable, table_value
 from railvib.track_soil.quadrature import filon_weights, gauss_panels
 
 __all__ = ["InterfaceGrid", "InterfaceSolution", "element_count", "interface_grid",
@@ -72,8 +74,8 @@ def element_count(half_width: float, shortest_wavelength: float) -> int:
 class InterfaceGrid(NamedTuple):
     """The k_x grid of the flexibility rows and its weights (per frequency).
 
-    kx_nodes (n_frequency, n_node) [rad/m]; weights (n_frequency, n_e, n_node) real, so that
-    F_m = weights[f, m] @ G_zz(k_r) [m³/N]; centres (n_e,) [m]; width Δ [m].
+    kx_nodes (n_frequency, n_node) [rad/m]; weights (n_frequency, n_node, n_e) real, so that
+    F_m = G_zz(k_r) @ weights[f, :, m] [m³/N]; centres (n_e,) [m]; width Δ [m].
     """
 
     kx_nodes: np.ndarray
@@ -116,7 +118,7 @@ def interface_grid(reference_wavenumber, *, half_width: float, n_element: int,
         split = exact - 0.5 * w[:, m + 2] - 0.5 * w[:, abs(m - 1) + 1]
         weights[:, m] = np.where(low_k, exact * sinc2, split * amp_high)
     centres = -half_width + delta * (np.arange(n_element) + 0.5)
-    return InterfaceGrid(nodes, np.ascontiguousarray(weights), centres, delta)
+    return InterfaceGrid(nodes, np.ascontiguousarray(weights.transpose(0, 2, 1)), centres, delta)
 
 
 class InterfaceSolution(NamedTuple):
@@ -136,29 +138,89 @@ def flexibility_rows(table: GreenTable, grid: InterfaceGrid, freq_index, ky) -> 
     """Toeplitz rows F_m for a chunk of frequencies, shape (n_chunk, n_pair, n_e) [m³/N].
 
     `freq_index` (n_chunk,) indexes the frequencies, `ky` (n_chunk, n_pair) [rad/m]."""
-    g = np.empty((*ky.shape, grid.kx_nodes.shape[1]), dtype=complex)
-    green_on_grid(table.coefficients, table.end_value, table.kappa, table.step,
-                  table.n_uniform, table.reference_wavenumber, 0,
-                  np.ascontiguousarray(freq_index, dtype=np.int64),
-                  np.ascontiguousarray(ky, dtype=float), grid.kx_nodes, g)
-    weights = grid.weights[freq_index].transpose(0, 2, 1)            # real, (q, n, m)
-    return g.real @ weights + 1j * (g.imag @ weights)
+    out = np.empty((*ky.shape, grid.weights.shape[2]), dtype=complex)
+    _rows_kernel(table.coefficients, table.end_value, table.kappa, table.step, table.n_uniform,
+                 table.reference_wavenumber, np.ascontiguousarray(freq_index, dtype=np.int64),
+                 np.ascontiguousarray(ky, dtype=float), grid.kx_nodes, grid.weights, out)
+    return out
+
+
+@nb.njit(cache=True, parallel=True)
+def _rows_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, reference, freq_index,
+                 ky, kx_nodes, weights, out):
+    """``out[q, p, m] = Σ_n G_zz(hypot(k_x,n, k_y)) weights[f, n, m]`` (surface table 0), one
+    pair per thread (compiled in place of a BLAS product, whose threads would compete with
+    numba's on a shared machine)."""
+    n_q, n_p = ky.shape
+    n_node, n_e = weights.shape[1], weights.shape[2]
+    for qp in nb.prange(n_q * n_p):
+        q = qp // n_p
+        p = qp % n_p
+        f = freq_index[q]
+        k0 = reference[f]
+        kyv = ky[q, p]
+        acc_re = np.zeros(n_e)
+        acc_im = np.zeros(n_e)
+        for n in range(n_node):
+            k_r = math.hypot(kx_nodes[f, n], kyv)
+            g = table_value(coefficients, end_value, kappa_nodes, step, n_uniform, 0, f,
+                            k_r / k0) / k_r
+            g_re, g_im = g.real, g.imag
+            w = weights[f, n]
+            for m in range(n_e):
+                acc_re[m] += g_re * w[m]
+                acc_im[m] += g_im * w[m]
+        for m in range(n_e):
+            out[q, p, m] = acc_re[m] + 1j * acc_im[m]
 
 
 def solve_interface(rows, grid: InterfaceGrid) -> InterfaceSolution:
     """Footprint stiffness and tractions from the flexibility rows, shape (n_pair, n_e)."""
     n_e = rows.shape[1]
     h = n_e // 2
-    i = np.arange(h)
-    direct = rows[:, np.abs(i[:, None] - i[None, :])]
-    mirror = rows[:, n_e - 1 - i[:, None] - i[None, :]]
-    x_half = grid.centres[:h]
-    rhs = np.broadcast_to(np.stack([np.ones(h), x_half], axis=1), (rows.shape[0], h, 2))
-    v = np.linalg.solve(direct + mirror, rhs[..., :1])[..., 0]
-    w = np.linalg.solve(direct - mirror, rhs[..., 1:])[..., 0]
+    x_half = np.ascontiguousarray(grid.centres[:h])
+    v = np.empty((rows.shape[0], h), dtype=complex)
+    w = np.empty((rows.shape[0], h), dtype=complex)
+    _solve_halves(np.ascontiguousarray(rows, dtype=complex), x_half, v, w)
     delta = grid.width
     vertical = 2.0 * delta * v.sum(axis=1)
     rocking = 2.0 * delta * (w * x_half).sum(axis=1)
     traction_v = np.concatenate([v, v[:, ::-1]], axis=1)
     traction_r = np.concatenate([w, -w[:, ::-1]], axis=1)
     return InterfaceSolution(vertical, rocking, traction_v, traction_r)
+
+
+@nb.njit(cache=True, parallel=True)
+def _solve_halves(rows, x_half, v, w):
+    """Per pair: (T + H) v = 1 and (T − H) w = x on the left half of the mesh, with
+    T_ij = F_|i−j| and H_ij = F_{n_e−1−i−j} (the mirror images); Gaussian elimination with
+    partial pivoting."""
+    n_pair, n_e = rows.shape
+    h = n_e // 2
+    for p in nb.prange(n_pair):
+        for sign in (1.0, -1.0):
+            a = np.empty((h, h + 1), dtype=np.complex128)
+            for i in range(h):
+                for j in range(h):
+                    a[i, j] = rows[p, abs(i - j)] + sign * rows[p, n_e - 1 - i - j]
+                a[i, h] = 1.0 if sign > 0 else x_half[i]
+            for c in range(h):
+                pivot = c
+                for i in range(c + 1, h):
+                    if abs(a[i, c]) > abs(a[pivot, c]):
+                        pivot = i
+                if pivot != c:
+                    for j in range(c, h + 1):
+                        a[c, j], a[pivot, j] = a[pivot, j], a[c, j]
+                inv = 1.0 / a[c, c]
+                for i in range(c + 1, h):
+                    factor = a[i, c] * inv
+                    if factor != 0:
+                        for j in range(c + 1, h + 1):
+                            a[i, j] -= factor * a[c, j]
+            out = v if sign > 0 else w
+            for i in range(h - 1, -1, -1):
+                total = a[i, h]
+                for j in range(i + 1, h):
+                    total -= a[i, j] * out[p, j]
+                out[p, i] = total / a[i, i]

@@ -138,33 +138,42 @@ def _solve(track, soil, frequency, receivers, load, tolerance, n_element):
     return rail, disp, rail_err, rel, counts
 
 
-def _solve_mesh(track, soil, frequency, receivers, load, tolerance, n_e):
-    """The k_y integration for frequencies that share the interface mesh of n_e elements."""
+def coupled_integrand(track, soil, frequency, receivers, load, n_e):
+    """The integrand of the k_y integral for frequencies that share the interface mesh of
+    n_e elements (`soil` None: rigid base, rail only), its initial panels and tail starts
+    (:func:`~railvib.track_soil.coupled.initial_edges`) and the blocks of components that
+    share a scale: returns ``(integrand, edges, tail, blocks)``."""
     blocks = [np.array([0])]
     if soil is None:
         edges, tail = initial_edges(track, frequency)
-        integrand = CoupledIntegrand(track, frequency, load=load)
-    else:
-        half_width = 0.5 * track.footprint_width
-        k0 = reference_wavenumber(soil, frequency)
-        beta = soil_damping(soil)
-        grid = itf.interface_grid(k0, half_width=half_width, n_element=n_e, damping=beta)
-        kx_max = float(np.max(grid.kx_nodes[:, -1] / k0))
-        depths = sorted(set(receivers[:, 2].tolist())) if receivers.size else []
-        tables = [("zz", 0.0)] + [(c, d) for d in depths for c in ("zz", "rz")]
-        table = green_table(soil, frequency, kappa_max=kx_max, tables=tables)
-        receiver_tables = np.array([[1 + 2 * depths.index(z), 2 + 2 * depths.index(z)]
-                                    for z in receivers[:, 2]], dtype=np.int64).reshape(-1, 2)
-        rgrid = None
-        if receivers.size:
-            rgrid = receiver_grid(k0, receivers[:, 0], half_width=half_width, n_element=n_e,
-                                  clearance=float(_clearance(receivers, half_width).min()),
-                                  damping=beta)
-        edges, tail = initial_edges(track, frequency, reference_wavenumber=k0, damping=beta)
-        integrand = CoupledIntegrand(track, frequency, load=load, table=table, grid=grid,
-                                     receivers=receivers, receiver_grid=rgrid,
-                                     receiver_tables=receiver_tables)
-        blocks += [np.arange(1 + 3 * i, 4 + 3 * i) for i in range(receivers.shape[0])]
+        return CoupledIntegrand(track, frequency, load=load), edges, tail, blocks
+    half_width = 0.5 * track.footprint_width
+    k0 = reference_wavenumber(soil, frequency)
+    beta = soil_damping(soil)
+    grid = itf.interface_grid(k0, half_width=half_width, n_element=n_e, damping=beta)
+    kx_max = float(np.max(grid.kx_nodes[:, -1] / k0))
+    depths = sorted(set(receivers[:, 2].tolist())) if receivers.size else []
+    tables = [("zz", 0.0)] + [(c, d) for d in depths for c in ("zz", "rz")]
+    table = green_table(soil, frequency, kappa_max=kx_max, tables=tables)
+    receiver_tables = np.array([[1 + 2 * depths.index(z), 2 + 2 * depths.index(z)]
+                                for z in receivers[:, 2]], dtype=np.int64).reshape(-1, 2)
+    rgrid = None
+    if receivers.size:
+        rgrid = receiver_grid(k0, receivers[:, 0], half_width=half_width, n_element=n_e,
+                              clearance=float(_clearance(receivers, half_width).min()),
+                              damping=beta)
+    edges, tail = initial_edges(track, frequency, reference_wavenumber=k0, damping=beta)
+    integrand = CoupledIntegrand(track, frequency, load=load, table=table, grid=grid,
+                                 receivers=receivers, receiver_grid=rgrid,
+                                 receiver_tables=receiver_tables)
+    blocks += [np.arange(1 + 3 * i, 4 + 3 * i) for i in range(receivers.shape[0])]
+    return integrand, edges, tail, blocks
+
+
+def _solve_mesh(track, soil, frequency, receivers, load, tolerance, n_e):
+    """The k_y integration for frequencies that share the interface mesh of n_e elements."""
+    integrand, edges, tail, blocks = coupled_integrand(track, soil, frequency, receivers, load,
+                                                       n_e)
     result = integrate_adaptive(integrand, edges, tail, blocks=blocks, tolerance=tolerance)
     value, error = result.value, result.error
     rail = value[:, 0]

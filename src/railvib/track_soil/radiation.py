@@ -15,6 +15,9 @@ wider than 2/b (so that the element phases e^{ik_x x_j}, |x_j| < b, are
 resolved by the 8-point rule) up to K = max(2.6 k_0, 20/D), D the smallest clearance of a
 receiver from the footprint (horizontal distance to its edge or depth); the factor
 e^{−ik_x x_r} is integrated exactly (Filon–Gauss), so far receivers cost no more nodes.
+One compiled kernel does it all per (frequency, k_y) pair (one pair per thread): the load
+transform from tabulated 2cos(k_x x_j), 2sin(k_x x_j), the Green's functions of each receiver
+depth (evaluated once per node), the sums over the nodes and the tail terms.
 
 Beyond K the integrand is not negligible in the quasi-static range (G ~ 1/k does not decay and
 the footprint's transform decays slowly): writing the load transform by element edges ξ_e,
@@ -45,7 +48,6 @@ from railvib.track_soil.green_table import (
     KAPPA_SPLIT,
     MIN_DAMPING,
     GreenTable,
-    green_on_grid,
     spline_value,
     table_interval,
 )
@@ -65,8 +67,11 @@ class ReceiverGrid(NamedTuple):
     end K of the grid (n_frequency, 1) [rad/m]; edge_distance d = ξ_e − x_r (element edge minus
     receiver, 1 where d = 0), shape (n_e + 1, n_receiver) [m]; edge_factor e^{iKd}/(id),
     shape (n_frequency, n_e + 1, n_receiver) [1/m]; element_factor Δ sinc(k_xΔ/2) (shape of
-    the nodes) [m]; weight_minus, weight_plus: Filon weights of e^{∓ik_x x_r}, shape
-    (n_frequency, n_node, n_receiver) [rad/m].
+    the nodes) [m]; weight_even, weight_odd: Re(W⁻ + W⁺) and Im(W⁻ − W⁺) of the Filon weights
+    W∓ of e^{∓ik_x x_r} (W⁻ = conj W⁺), shape (n_frequency, n_node, n_receiver) [rad/m];
+    phase_cos, phase_sin: 2 cos(k_x x_j) and 2 sin(k_x x_j) for the centres x_j of the left
+    half of the mesh, shape (n_frequency, n_node, n_e/2); edge_factor_2 = edge_factor / (id),
+    same shape as edge_factor [1/m²].
     """
 
     kx_nodes: np.ndarray
@@ -75,8 +80,11 @@ class ReceiverGrid(NamedTuple):
     edge_distance: np.ndarray
     edge_factor: np.ndarray
     element_factor: np.ndarray
-    weight_minus: np.ndarray
-    weight_plus: np.ndarray
+    weight_even: np.ndarray
+    weight_odd: np.ndarray
+    phase_cos: np.ndarray
+    phase_sin: np.ndarray
+    edge_factor_2: np.ndarray
 
 
 def receiver_grid(reference_wavenumber, receiver_x, *, half_width: float, n_element: int,
@@ -110,13 +118,20 @@ def receiver_grid(reference_wavenumber, receiver_x, *, half_width: float, n_elem
     safe = np.where(np.abs(d) > 1e-9, d, 1.0)
     edge_factor = np.where(np.abs(d) > 1e-9,
                            np.exp(1j * k_end[:, :, None] * safe) / (1j * safe), 0.0)
+    minus = filon_weights(edges, -x).transpose(0, 2, 1)
+    plus = filon_weights(edges, x).transpose(0, 2, 1)
+    centres = x0 + delta * np.arange(n_element)
+    phase = nodes[:, :, None] * centres[None, None, : n_element // 2]
     return ReceiverGrid(
-        kx_nodes=nodes, centres=x0 + delta * np.arange(n_element),
-        kx_end=np.ascontiguousarray(k_end), edge_distance=np.where(np.abs(d) > 1e-9, d, 1.0),
+        kx_nodes=nodes, centres=centres,
+        kx_end=np.ascontiguousarray(k_end), edge_distance=safe,
         edge_factor=edge_factor,
         element_factor=delta * np.sinc(nodes * delta / (2.0 * np.pi)),
-        weight_minus=np.ascontiguousarray(filon_weights(edges, -x).transpose(0, 2, 1)),
-        weight_plus=np.ascontiguousarray(filon_weights(edges, x).transpose(0, 2, 1)))
+        weight_even=np.ascontiguousarray((minus + plus).real),
+        weight_odd=np.ascontiguousarray((minus - plus).imag),
+        phase_cos=np.ascontiguousarray(2.0 * np.cos(phase)),
+        phase_sin=np.ascontiguousarray(2.0 * np.sin(phase)),
+        edge_factor_2=np.ascontiguousarray(edge_factor / (1j * safe[None])))
 
 
 def radiated_field(table: GreenTable, grid: ReceiverGrid, receiver_tables, freq_index, ky,
@@ -138,99 +153,131 @@ def radiated_field(table: GreenTable, grid: ReceiverGrid, receiver_tables, freq_
     ndarray
         Complex, shape (n_chunk, n_pair, n_receiver, 3) [m²/N] (x, y, z components).
     """
-    fi = np.asarray(freq_index, dtype=np.int64)
+    fi = np.ascontiguousarray(freq_index, dtype=np.int64)
     ky = np.ascontiguousarray(ky, dtype=float)
-    kx = grid.kx_nodes[fi]                                         # (q, n)
-    n_e = tractions.shape[-1]
-    half = n_e // 2
-    # symmetric and antisymmetric parts of the tractions on the left half of the mesh:
-    # Σ_j t_j e^{ik_x x_j} = Σ_{j<h} [s_j 2cos(k_x x_j) + i a_j 2sin(k_x x_j)]
-    left = tractions[..., :half]
-    right = tractions[..., ::-1][..., :half]                         # mirror images
-    sym, anti = 0.5 * (left + right), 0.5 * (left - right)
-    x_left = grid.centres[:half]
-    phase = kx[:, None, :] * x_left[None, :, None]                  # (q, j, n)
-    p_sym = _real_matmul(sym, 2.0 * np.cos(phase))
-    factor = grid.element_factor[fi][:, None, :]                     # Δ sinc, (q, 1, n)
-    if np.any(anti != 0):
-        p_anti = 1j * _real_matmul(anti, 2.0 * np.sin(phase))
-        load_plus = factor * (p_sym + p_anti)                        # P(+k_x), (q, p, n)
-        load_minus = factor * (p_sym - p_anti)
-    else:
-        load_plus = load_minus = factor * p_sym
-    out = np.zeros((*ky.shape, receiver_tables.shape[0], 3), dtype=complex)
-    for i_zz, i_rz in np.unique(receiver_tables, axis=0):
-        mask = (receiver_tables[:, 0] == i_zz) & (receiver_tables[:, 1] == i_rz)
-        selected = np.flatnonzero(mask)
-        part = np.zeros((*ky.shape, selected.size, 3), dtype=complex)
-        _receiver_sums(table.coefficients, table.end_value, table.kappa, table.step,
-                       table.n_uniform, table.reference_wavenumber, int(i_zz), int(i_rz), fi,
-                       ky, grid.kx_nodes, np.ascontiguousarray(load_plus),
-                       np.ascontiguousarray(load_minus), grid.weight_minus, grid.weight_plus,
-                       selected, part)
-        out[..., mask, :] = part
-        # the tail beyond K: two endpoint terms of each edge exponential
-        t = tractions
-        edges_c = np.concatenate([-t[..., :1], t[..., :-1] - t[..., 1:], t[..., -1:]], axis=-1)
-        e1 = grid.edge_factor[fi][:, :, mask]                        # e^{iKd}/(id), (q, e, r)
-        e2 = e1 / (1j * grid.edge_distance[:, mask][None])           # e^{iKd}/(id)²
-        plus1, minus1 = edges_c @ e1, edges_c @ e1.conj()
-        plus2, minus2 = edges_c @ e2, edges_c @ e2.conj()
-        end = grid.kx_end                                            # (n_f, 1)
-        nodes = np.ascontiguousarray(np.concatenate([end, end * (1 - _STEP), end * (1 + _STEP)],
-                                                    axis=1))
-        g_end = np.empty((2, *ky.shape, 3), dtype=complex)
-        for slot, index in enumerate((i_zz, i_rz)):
-            green_on_grid(table.coefficients, table.end_value, table.kappa, table.step,
-                          table.n_uniform, table.reference_wavenumber, int(index), fi, ky,
-                          nodes, g_end[slot])
-        k = nodes[fi][:, None, :]                                     # (q, 1, 3)
-        kr = np.hypot(k, ky[:, :, None])
-        amplitude = (g_end[1] / kr * k / (1j * k), g_end[1] / kr * ky[:, :, None] / (1j * k),
-                     g_end[0] / (1j * k))                             # a_x, a_y, a_z
-        for c, parity in ((0, -1.0), (1, 1.0), (2, 1.0)):             # G_c(-k) = parity G_c(k)
-            a = amplitude[c][..., :1]
-            da = (amplitude[c][..., 2:] - amplitude[c][..., 1:2]) / (2 * _STEP * k[..., :1])
-            out[..., mask, c] += (-a * (plus1 - parity * minus1)
-                                  + da * (plus2 - parity * minus2))
-    return out / (2.0 * np.pi)
+    depth_tables, depth_index = np.unique(np.asarray(receiver_tables, dtype=np.int64), axis=0,
+                                          return_inverse=True)
+    out = np.empty((*ky.shape, depth_index.size, 3), dtype=complex)
+    _field_kernel(table.coefficients, table.end_value, table.kappa, table.step, table.n_uniform,
+                  table.reference_wavenumber, np.ascontiguousarray(depth_tables),
+                  np.ascontiguousarray(depth_index.ravel(), dtype=np.int64), fi, ky,
+                  np.ascontiguousarray(tractions, dtype=complex), grid.kx_nodes,
+                  grid.element_factor, grid.phase_cos, grid.phase_sin, grid.weight_even,
+                  grid.weight_odd, grid.kx_end, grid.edge_factor, grid.edge_factor_2, out)
+    return out
 
 
-def _real_matmul(complex_left, real_right):
-    """complex (..., p, j) @ real (..., j, n) as two real products."""
-    return complex_left.real @ real_right + 1j * (complex_left.imag @ real_right)
+@nb.njit(cache=True, inline="always")
+def _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform, i_zz, i_rz, f, k_r, k0):
+    """(G_zz, G_rz / k_r) at k_r: H_zz/k_r and H_rz/k_r² [m³/N, m²/N]."""
+    kappa = k_r / k0
+    i_k = table_interval(kappa_nodes, step, n_uniform, kappa)
+    g_zz = spline_value(coefficients, end_value, kappa_nodes, i_zz, f, i_k, kappa) / k_r
+    g_rz = spline_value(coefficients, end_value, kappa_nodes, i_rz, f, i_k, kappa) / (k_r * k_r)
+    return g_zz, g_rz
 
 
 @nb.njit(cache=True, parallel=True)
-def _receiver_sums(coefficients, end_value, kappa_nodes, step, n_uniform, reference, i_zz,
-                   i_rz, freq_index, ky, kx_nodes, load_plus, load_minus, weight_minus,
-                   weight_plus, receivers, out):
-    """``out[q, p, i, c] = Σ_n [W⁻ G_c(k_x) P(k_x) + W⁺ G_c(−k_x) P(−k_x)]`` for the receivers
-    ``receivers[i]`` (one depth: tables i_zz, i_rz), c = x, y, z."""
+def _field_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, reference,
+                  depth_tables, depth_index, freq_index, ky, tractions, kx_nodes,
+                  element_factor, phase_cos, phase_sin, weight_even, weight_odd, kx_end,
+                  edge_factor, edge_factor_2, out):
+    """``out[q, p, r, c]``: the k_x integral of the module docstring, per (frequency, k_y) pair:
+    load transform P(±k_x) from the symmetric and antisymmetric halves of the tractions,
+    Σ_n [W⁻ G_c(k_x) P(k_x) + W⁺ G_c(−k_x) P(−k_x)], and the tail beyond K by its two endpoint
+    terms; G_x(−k) = −G_x(k), G_y and G_z even."""
     n_q, n_p = ky.shape
     n_node = kx_nodes.shape[1]
+    n_e = tractions.shape[2]
+    half = n_e // 2
+    n_depth = depth_tables.shape[0]
+    n_rec = depth_index.shape[0]
     for qp in nb.prange(n_q * n_p):
         q = qp // n_p
         p = qp % n_p
         f = freq_index[q]
         k0 = reference[f]
         kyv = ky[q, p]
+        t = tractions[q, p]
+        sym = np.empty(half, dtype=np.complex128)
+        anti = np.empty(half, dtype=np.complex128)
+        has_anti = False
+        for j in range(half):
+            sym[j] = 0.5 * (t[j] + t[n_e - 1 - j])
+            anti[j] = 0.5 * (t[j] - t[n_e - 1 - j])
+            if anti[j] != 0:
+                has_anti = True
+        acc = np.zeros((n_rec, 3), dtype=np.complex128)
+        g_zz_c = np.empty(n_depth, dtype=np.complex128)
+        g_rz_c = np.empty(n_depth, dtype=np.complex128)
         for n in range(n_node):
             kx = kx_nodes[f, n]
+            # P(±k_x) = F (P_s ± i Q_a): symmetric and antisymmetric parts of the transform
+            p_sym = 0j
+            q_anti = 0j
+            for j in range(half):
+                p_sym += sym[j] * phase_cos[f, n, j]
+            if has_anti:
+                for j in range(half):
+                    q_anti += anti[j] * phase_sin[f, n, j]
+            p_sym *= element_factor[f, n]
+            q_anti *= element_factor[f, n]
             k_r = math.hypot(kx, kyv)
-            kappa = k_r / k0
-            i_k = table_interval(kappa_nodes, step, n_uniform, kappa)
-            g_zz = spline_value(coefficients, end_value, kappa_nodes, i_zz, f, i_k, kappa) / k_r
-            g_rz = spline_value(coefficients, end_value, kappa_nodes, i_rz, f, i_k,
-                                kappa) / (k_r * k_r)
-            lp = load_plus[q, p, n]
-            lm = load_minus[q, p, n]
-            gx = g_rz * kx
-            gy = g_rz * kyv
-            for i in range(receivers.shape[0]):
-                r = receivers[i]
-                wm = weight_minus[f, n, r] * lp
-                wp = weight_plus[f, n, r] * lm
-                out[q, p, i, 0] += gx * (wm - wp)
-                out[q, p, i, 1] += gy * (wm + wp)
-                out[q, p, i, 2] += g_zz * (wm + wp)
+            for d in range(n_depth):
+                gz, gr = _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform,
+                                     depth_tables[d, 0], depth_tables[d, 1], f, k_r, k0)
+                g_zz_c[d] = gz
+                g_rz_c[d] = gr
+            # with W⁻ = conj(W⁺): W⁻P(k) + W⁺P(−k) = C P_s − D Q_a and
+            # W⁻P(k) − W⁺P(−k) = i (D P_s + C Q_a), C = Re(W⁻ + W⁺), D = Im(W⁻ − W⁺)
+            for r in range(n_rec):
+                d = depth_index[r]
+                c_w = weight_even[f, n, r]
+                d_w = weight_odd[f, n, r]
+                even = c_w * p_sym - d_w * q_anti
+                odd = d_w * p_sym + c_w * q_anti
+                gr = g_rz_c[d]
+                acc[r, 0] += gr * kx * odd
+                acc[r, 1] += gr * even
+                acc[r, 2] += g_zz_c[d] * even
+        for r in range(n_rec):
+            acc[r, 0] *= 1j
+            acc[r, 1] *= kyv
+        # the tail beyond K: edge coefficients c_e = t_{e-1} - t_e (t_{-1} = t_{n_e} = 0)
+        k_end = kx_end[f, 0]
+        amp = np.empty((3, 3), dtype=np.complex128)                   # (point, component)
+        for r in range(n_rec):
+            plus1 = 0j
+            minus1 = 0j
+            plus2 = 0j
+            minus2 = 0j
+            for e in range(n_e + 1):
+                c = (t[e - 1] if e > 0 else 0j) - (t[e] if e < n_e else 0j)
+                e1 = edge_factor[f, e, r]
+                e2 = edge_factor_2[f, e, r]
+                plus1 += c * e1
+                minus1 += c * e1.conjugate()
+                plus2 += c * e2
+                minus2 += c * e2.conjugate()
+            d = depth_index[r]
+            for i_point in range(3):
+                if i_point == 1:
+                    k = k_end * (1.0 - _STEP)
+                elif i_point == 2:
+                    k = k_end * (1.0 + _STEP)
+                else:
+                    k = k_end
+                k_r = math.hypot(k, kyv)
+                gz, gr = _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform,
+                                     depth_tables[d, 0], depth_tables[d, 1], f, k_r, k0)
+                amp[i_point, 0] = gr * k / (1j * k)
+                amp[i_point, 1] = gr * kyv / (1j * k)
+                amp[i_point, 2] = gz / (1j * k)
+            for c in range(3):
+                parity = -1.0 if c == 0 else 1.0
+                a = amp[0, c]
+                da = (amp[2, c] - amp[1, c]) / (2.0 * _STEP * k_end)
+                acc[r, c] += -a * (plus1 - parity * minus1) + da * (plus2 - parity * minus2)
+        for r in range(n_rec):
+            for c in range(3):
+                out[q, p, r, c] = acc[r, c] / (2.0 * np.pi)

@@ -6,7 +6,8 @@ Steps (DESIGN.md section 1):
 2. ``forces``       vehicle/track interaction over the defect: wheel/rail forces F_i(t)
                     (:func:`railvib.dynamics.simulate`);
 3. ``mobilities``   2.5D track/soil transfer mobilities from the defect to the receivers
-                    (:func:`railvib.track_soil.transfer_mobility_dataset`, cached on disk);
+                    (:func:`railvib.track_soil.transfer_mobility_dataset`, cached on disk;
+                    for the moving source also on a (k_y, f) grid);
 4. ``combination``  receiver velocities (:mod:`railvib.propagation`) and the indicators
                     (:mod:`railvib.assessment`);
 5. ``outputs``      results.nc, summary.csv, figures and report.html.
@@ -16,9 +17,12 @@ is written atomically, so a failed or interrupted run leaves no half-written res
 
 Fixed source (the paper's method, ``analysis.source_model = "fixed"``): every wheel's dynamic
 force acts at the position of the first located defect, ``y_d``; receivers' ``y`` are measured in
-the same frame, so the mobilities are computed at ``(x, y - y_d, z)``. The moving source is
-built in :mod:`railvib.propagation` but needs the wavenumber-domain mobilities on a grid, which
-the track/soil module does not expose yet: asking for it raises NotImplementedStepError.
+the same frame, so the mobilities are computed at ``(x, y - y_d, z)``.
+
+Moving source (``"moving"``, beyond the paper): every wheel force, and with
+``contributions = ["dynamic", "quasi_static"]`` every static axle load, travels with the vehicle;
+step 3 then also computes the mobilities on a (k_y, f) grid and step 4 combines them in the
+wavenumber domain (:mod:`railvib.moving`, :mod:`railvib.propagation.moving_source`).
 """
 
 from __future__ import annotations
@@ -154,23 +158,40 @@ def receiver_points(scenario: Scenario, models: Models) -> np.ndarray:
     return np.array([[r.x, r.y - models.source_position, r.z] for r in scenario.receivers])
 
 
+def mobility_frequencies(scenario: Scenario) -> np.ndarray:
+    """Frequencies [Hz] of the transfer mobilities: every MOBILITY_FREQUENCY_STEP up to
+    frequency_max."""
+    step = MOBILITY_FREQUENCY_STEP
+    return np.arange(step, scenario.analysis.frequency_max + step / 2, step)
+
+
 def compute_mobilities(scenario: Scenario, models: Models) -> xr.Dataset:
     """Transfer mobilities from the source to the receivers (step 2), cached on disk."""
     from railvib.track_soil import transfer_mobility_dataset
 
-    if scenario.analysis.source_model == "moving":
-        raise NotImplementedStepError(
-            "moving source: the track/soil wavenumber-domain mobilities on a (k_y, omega) grid "
-            "(the combination kernel exists in railvib.propagation)", "issue 7")
-    step = MOBILITY_FREQUENCY_STEP
-    frequency = np.arange(step, scenario.analysis.frequency_max + step / 2, step)
-    return transfer_mobility_dataset(models.track, models.soil, frequency,
+    return transfer_mobility_dataset(models.track, models.soil, mobility_frequencies(scenario),
                                      receiver_points(scenario, models))
 
 
+def compute_wavenumber_mobilities(scenario: Scenario, models: Models) -> xr.Dataset | None:
+    """The moving source's mobilities on a (k_y, f) grid (:mod:`railvib.moving`), cached on
+    disk; None for the fixed source."""
+    if scenario.analysis.source_model != "moving":
+        return None
+    from railvib.moving import wavenumber_mobilities
+
+    return wavenumber_mobilities(scenario, models, mobility_frequencies(scenario))
+
+
 def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
-            mobilities: xr.Dataset) -> xr.Dataset:
-    """Receiver velocities (step 3) and indicators, as one labelled dataset."""
+            mobilities: xr.Dataset, wavenumber_mobilities: xr.Dataset | None = None
+            ) -> xr.Dataset:
+    """Receiver velocities (step 3) and indicators, as one labelled dataset.
+
+    Fixed source: ``velocity`` is the dynamic contribution with every force at the defect.
+    Moving source: ``velocity`` is the sum of the contributions the scenario asks for, also
+    kept apart (``velocity_dynamic``, ``velocity_quasi_static``), beside the fixed source's
+    (``velocity_fixed_source``) for comparison; the indicators are those of ``velocity``."""
     from scipy.signal import resample_poly
 
     from railvib.assessment import indicator_dataset
@@ -185,26 +206,62 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
                                        mobilities["frequency"].values, per_wheel=False)
     time = forces["time"].values[0] + output_step * np.arange(velocity.shape[-1])
     labels = [r.label for r in scenario.receivers]
-    velocity_da = xr.DataArray(
-        velocity, dims=("receiver", "component", "time"),
-        coords={"receiver": ("receiver", labels, {"units": "", "long_name": "receiver"}),
-                "component": ("component", ["x", "y", "z"], {"units": "", "long_name": "component"}),
-                "time": ("time", time, {"units": "s", "long_name": "time"})},
-        attrs={"units": "m/s", "long_name": "ground velocity (dynamic contribution, fixed source)"},
-        name="velocity")
+    coords = {"receiver": ("receiver", labels, {"units": "", "long_name": "receiver"}),
+              "component": ("component", ["x", "y", "z"], {"units": "", "long_name": "component"}),
+              "time": ("time", time, {"units": "s", "long_name": "time"})}
+
+    def labelled(values, long_name, name):
+        return xr.DataArray(values, dims=("receiver", "component", "time"), coords=coords,
+                            attrs={"units": "m/s", "long_name": long_name}, name=name)
+
+    extra = []
+    if wavenumber_mobilities is None:
+        velocity_da = labelled(velocity, "ground velocity (dynamic contribution, fixed source)",
+                               "velocity")
+    else:
+        from railvib.moving import moving_source_velocity
+
+        quasi_static, dynamic = moving_source_velocity(scenario, forces, resampled, output_step,
+                                                       wavenumber_mobilities)
+        parts = [p for p in (quasi_static, dynamic) if p is not None]
+        names = " + ".join(c.replace("_", "-") for c in scenario.analysis.contributions)
+        velocity_da = labelled(sum(parts), f"ground velocity (moving source: {names})",
+                               "velocity")
+        extra.append(labelled(velocity, "ground velocity (dynamic contribution, fixed source)",
+                              "velocity_fixed_source"))
+        if dynamic is not None:
+            extra.append(labelled(dynamic, "ground velocity (dynamic contribution, moving "
+                                  "source)", "velocity_dynamic"))
+        if quasi_static is not None:
+            extra.append(labelled(quasi_static, "ground velocity (quasi-static contribution, "
+                                  "moving source)", "velocity_quasi_static"))
     indicators = indicator_dataset(velocity_da, frequency_min=scenario.analysis.frequency_min,
                                    frequency_max=scenario.analysis.frequency_max)
-    return _merge_results(forces, mobilities, velocity_da, indicators, scenario, models)
+    dataset = _merge_results(forces, mobilities, velocity_da, indicators, scenario, models, extra)
+    dataset.attrs["source_model"] = scenario.analysis.source_model
+    if wavenumber_mobilities is not None:
+        dataset.attrs.update(
+            moving_period_length=float(wavenumber_mobilities.attrs["moving_period_length"]),
+            moving_wavenumber_step=float(wavenumber_mobilities.attrs["wavenumber_step"]),
+            moving_wavenumber_max=float(wavenumber_mobilities["wavenumber"].values[-1]))
+    return dataset
 
 
-def _merge_results(forces, mobilities, velocity, indicators, scenario, models) -> xr.Dataset:
+def _merge_results(forces, mobilities, velocity, indicators, scenario, models,
+                   extra=()) -> xr.Dataset:
     keep = ["contact_force", "dynamic_force", "static_wheel_load"]
     force_part = forces[[n for n in keep if n in forces]].rename({"time": "force_time"})
     mobility_part = mobilities[["mobility", "track_receptance"]].assign_coords(
         receiver=velocity["receiver"].values)
-    dataset = xr.merge([force_part, mobility_part, velocity.to_dataset(), indicators],
+    dataset = xr.merge([force_part, mobility_part, velocity.to_dataset(),
+                        *(e.to_dataset() for e in extra), indicators],
                        combine_attrs="drop_conflicts")
     dataset.attrs = {}
+    dataset["wheel_radius"] = ("wheel", np.asarray(models.vehicle.wheel_radius, dtype=float),
+                               {"units": "m", "long_name": "wheel radius"})
+    dataset["wheel_start"] = ("wheel", forces["wheel_position"].values[:, 0],
+                              {"units": "m", "long_name": "position of each wheel along the "
+                               "track at the first time"})
     for name, (units, long_name) in COORDINATE_LABELS.items():
         if name in dataset.coords:
             dataset[name].attrs.update(units=units, long_name=long_name)
@@ -238,8 +295,9 @@ def run_scenario(scenario: Scenario, output_directory: str | Path, *,
     forces = compute_forces(scenario, models)
     step("mobilities")
     mobilities = compute_mobilities(scenario, models)
+    wavenumber = compute_wavenumber_mobilities(scenario, models)
     step("combination")
-    dataset = combine(scenario, models, forces, mobilities)
+    dataset = combine(scenario, models, forces, mobilities, wavenumber)
     step("outputs")
     write_outputs(scenario, dataset, output_directory,
                   cache_keys={"mobility": str(mobilities.attrs.get("cache_key", ""))})

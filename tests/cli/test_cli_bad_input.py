@@ -87,6 +87,9 @@ CASES = {
         _set("analysis.contributions", ["dynamic", "quasi_static"]),
         "analysis.contributions = ['dynamic', 'quasi_static']: contains 'quasi_static', which "
         "needs source_model = 'moving'"),
+    "moving-source period too short": (
+        _set("analysis.moving_period_length", 10.0),
+        "analysis.moving_period_length = 10 [m]: must be >= 50"),
     "unknown vehicle parameter": (_set("vehicle.parameters", {"wheel_radus": 0.3}),
                                   "vehicle.parameters.wheel_radus = 0.3: must be a parameter name, "
                                   "one of: body_height, "),

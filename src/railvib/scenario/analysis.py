@@ -32,6 +32,11 @@ class AnalysisSection(Section):
     source_model: Literal["fixed", "moving"] = Field(
         "fixed", description="fixed: wheel forces act at the defect (the paper's method); "
                              "moving: wheel forces move with the vehicle")
+    moving_period_length: float = quantity(
+        200.0, unit="m", ge=50, le=5000,
+        description="moving source: period of the wavenumber grid along the track (images of "
+                    "the vehicle every L); longer is more accurate at low frequency and costs "
+                    "more")
     contributions: list[Literal["dynamic", "quasi_static"]] = Field(
         default_factory=lambda: ["dynamic"], min_length=1,
         description="dynamic: wheel/rail forces over the defect; quasi_static: the moving axle "

@@ -73,6 +73,8 @@ def site_key(case: Case) -> str:
               "receivers": [[r.x, r.y - y_source, r.z] for r in scenario.receivers],
               "frequency_max": scenario.analysis.frequency_max,
               "source_model": scenario.analysis.source_model}
+    if scenario.analysis.source_model == "moving":
+        inputs["moving_period_length"] = scenario.analysis.moving_period_length
     text = json.dumps(inputs, sort_keys=True)
     return "site-" + hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -83,13 +85,14 @@ def compute_site(data: dict, cache_directory: str, base_directory: str | None) -
     os.environ["RAILVIB_CACHE"] = cache_directory
     start = time.perf_counter()
     try:
-        from railvib.pipeline import build_models, compute_mobilities
+        from railvib.pipeline import build_models, compute_mobilities, compute_wavenumber_mobilities
         from railvib.scenario import scenario_from_dict
 
         scenario = scenario_from_dict(data)
         models = build_models(scenario, base_directory=base_directory)
         before = set(Path(cache_directory).glob("*.nc"))
         mobilities = compute_mobilities(scenario, models)
+        compute_wavenumber_mobilities(scenario, models)  # the moving source's, else nothing
         if (scenario.track.type == "ballasted" and models.foundation is None
                 and getattr(models.track, "foundation", None) is None):
             from railvib.track import foundation_for_site

@@ -1,0 +1,115 @@
+r"""The moving-source steps of the pipeline: wavenumber-domain mobilities and their combination.
+
+With ``analysis.source_model = "moving"`` every wheel force travels with the vehicle
+(:mod:`railvib.propagation.moving_source` has the derivation): the receiver velocity needs the
+transform along the track of the transfer mobility, :math:`\tilde M(x_r, k_y, z_r, \omega)`, on a
+uniform k_y grid, from :func:`railvib.track_soil.transfer_mobility_wavenumber`.
+
+The grid
+--------
+* Spacing :math:`\Delta k = 2\pi / L`, with L = ``analysis.moving_period_length``: the discrete
+  problem is periodic along the track with period L (images of the vehicle every L), so L must
+  exceed the distance over which a wheel's response matters. A Rayleigh wave at f decays as
+  :math:`e^{-\beta\omega r / C_R}`: with L = 200 m, β = 0.02–0.04 and C_R ≈ 140 m/s, an image is
+  below 12 % of the direct wave at 10 Hz and below 0.1 % at 40 Hz, before geometric spreading.
+  M̃ is computed on exactly the wavenumbers of the combination's sum (no interpolation in k).
+* Extent: :math:`k \le k_{cut}(f) = 1.5\,\omega / C_{s,min} + 12 / c`, with c the clearance of
+  the nearest receiver from the footprint (outside it, or below it):
+  beyond the slowest shear wave the field is evanescent and decays as :math:`e^{-k c}`, so 12/c
+  leaves a factor below 1e-5. Above :math:`k_{cut}` M̃ is zero. The frequencies are split into a
+  few bands, each computed up to the cut of its highest frequency.
+* Frequencies: those of the fixed-source mobilities (``MOBILITY_FREQUENCY_STEP``).
+
+Cost: about :math:`n_f \bar n_k` coupled track/soil solves (about 80,000 for the default case with
+L = 200 m), cached on disk like the fixed-source mobilities.
+
+Notation
+--------
+=====  ======================  ================================================  =====
+L      moving_period_length    period of the wavenumber grid along the track      m
+Δk     wavenumber_step         2π / L                                             rad/m
+M̃      mobility_wavenumber     iω ũ per unit rail force, per receiver/component   m²/(N s)
+=====  ======================  ================================================  =====
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+
+__all__ = ["MOBILITY_BANDS", "moving_source_velocity", "wavenumber_mobilities"]
+
+MOBILITY_BANDS = 6
+"""Frequency bands of the wavenumber grid, each with its own wavenumber cut."""
+EVANESCENT_DECAY = 12.0
+"""k c above which the evanescent field is below e^-12 of its value at the footprint edge."""
+SHEAR_MARGIN = 1.5
+"""Wavenumbers up to this factor above the slowest shear wave's."""
+
+
+def wavenumber_cut(frequency, *, slowest_shear_speed: float, clearance: float) -> np.ndarray:
+    """k_cut(f) [rad/m] (module docstring) for frequencies `frequency` [Hz]."""
+    omega = 2.0 * np.pi * np.asarray(frequency, dtype=float)
+    return SHEAR_MARGIN * omega / slowest_shear_speed + EVANESCENT_DECAY / clearance
+
+
+def wavenumber_mobilities(scenario, models, frequency) -> xr.Dataset:
+    """M̃ on the uniform grid k = 0, Δk, ... for every receiver's (x, z), zero above k_cut(f).
+
+    Returns a Dataset with ``mobility_wavenumber`` (receiver, component, wavenumber,
+    frequency) [m²/(N s)], coordinates ``wavenumber`` [rad/m] and ``frequency`` [Hz], and the
+    attribute ``moving_period_length`` [m].
+    """
+    from railvib.track_soil import transfer_mobility_wavenumber
+
+    frequency = np.asarray(frequency, dtype=float)
+    receivers = np.array([[r.x, r.z] for r in scenario.receivers])
+    half_width = 0.5 * models.track.footprint_width
+    # distance outside the footprint, or depth below it (the schema keeps it >= 0.1 m)
+    clearance = float(np.max([np.abs(receivers[:, 0]) - half_width, receivers[:, 1]], axis=0).min())
+    slowest = min(layer.shear_wave_velocity for layer in models.soil.layers)
+    period = scenario.analysis.moving_period_length
+    step = 2.0 * np.pi / period
+    cut = wavenumber_cut(frequency, slowest_shear_speed=slowest, clearance=clearance)
+    n_k = math.floor(cut.max() / step) + 1
+    wavenumber = step * np.arange(n_k)
+    table = np.zeros((len(receivers), 3, n_k, frequency.size), dtype=complex)
+    attrs = {}
+    for band in np.array_split(np.arange(frequency.size), min(MOBILITY_BANDS, frequency.size)):
+        n_band = math.floor(cut[band].max() / step) + 1
+        part = transfer_mobility_wavenumber(models.track, models.soil, frequency[band], receivers,
+                                            wavenumber[:n_band])
+        table[:, :, :n_band, band] = part["mobility_wavenumber"].values
+        attrs = {k: v for k, v in part.attrs.items() if isinstance(v, str | int | float)}
+    return xr.Dataset(
+        {"mobility_wavenumber": (("receiver", "component", "wavenumber", "frequency"), table,
+                                 {"units": "m2/(N s)", "long_name": "transfer mobility in the "
+                                  "wavenumber domain along the track"})},
+        coords={"wavenumber": ("wavenumber", wavenumber,
+                               {"units": "rad/m", "long_name": "wavenumber along the track"}),
+                "frequency": ("frequency", frequency, {"units": "Hz", "long_name": "frequency"})},
+        attrs={**attrs, "moving_period_length": float(period), "wavenumber_step": step})
+
+
+def moving_source_velocity(scenario, forces: xr.Dataset, resampled_forces, output_step: float,
+                           mobilities: xr.Dataset):
+    """Receiver velocities [m/s] of the moving source, (n_receiver, 3, n_time_out) each:
+    ``(quasi_static, dynamic)``, either None when ``analysis.contributions`` leaves it out."""
+    from railvib.propagation import full_wavenumber_grid, receiver_velocity_moving
+
+    analysis = scenario.analysis
+    full, wavenumber = full_wavenumber_grid(mobilities["mobility_wavenumber"].values,
+                                            mobilities["wavenumber"].values)
+    want_static = "quasi_static" in analysis.contributions
+    want_dynamic = "dynamic" in analysis.contributions
+    dynamic_force = resampled_forces if want_dynamic else np.zeros_like(resampled_forces)
+    static_load = forces["static_wheel_load"].values if want_static else None
+    result = receiver_velocity_moving(
+        dynamic_force, output_step, full, wavenumber, mobilities["frequency"].values,
+        speed=analysis.speed, wheel_position=forces["wheel_position"].values[:, 0],
+        receiver_position=[r.y for r in scenario.receivers], static_load=static_load,
+        period_length=float(mobilities.attrs["moving_period_length"]))
+    return (result.quasi_static if want_static else None,
+            result.dynamic if want_dynamic else None)

@@ -2,8 +2,13 @@
 
 Rows:
 
-* (k, ω) evaluations per second of the layered Green's function (all five components) for a
-  halfspace alone and for 1, 2, 3 and 6 layers over a halfspace (1e6 points);
+* (k, ω) evaluations per second of the layered Green's function for a halfspace alone and for
+  1, 2, 3 and 6 layers (2 m each) over a halfspace. One evaluation is one (k, ω) point: all five
+  components (zz, rz, zr, rr, tt) for a load and a receiver at the surface. The 1e6 points are
+  a 1000 x 1000 grid, k = 0.01-40 rad/m by f = 1-200 Hz, run on numba's default thread count
+  (all cores). Where a layer is opaque (min Re ν h > 30, at large k) the system ends there
+  (exact to round-off, see ``railvib.soil.assembly``), so the rate depends on the grid; the
+  row "3 layers ..., k <= 5 rad/m" uses a grid where no layer is opaque (every layer computed);
 * ``point_mobility`` at 100 frequencies x 10 distances for 3 layers over a halfspace;
 * the surface response to a vertical step point load on a halfspace (Lamb's problem, ν = 1/4)
   at 1, 2 and 3 m over 80 ms, synthesized from point mobilities, and its error against the
@@ -35,17 +40,20 @@ def _profile(n_layers: int) -> SoilProfile:
 
 def _green_rows() -> list[dict]:
     rows = []
-    k = np.tile(np.linspace(0.01, 40.0, 1000), N_POINTS // 1000).astype(complex)
     omega2 = np.repeat((2 * np.pi * np.linspace(1.0, 200.0, N_POINTS // 1000)) ** 2, 1000)
-    for n_layers in (0, 1, 2, 3, 6):
+    cases = [(n, 40.0) for n in (0, 1, 2, 3, 6)] + [(3, 5.0)]
+    for n_layers, k_max in cases:
+        k = np.tile(np.linspace(0.01, k_max, 1000), N_POINTS // 1000).astype(complex)
         profile = discretize(_profile(n_layers), (0.0, 0.0))
         evaluate(profile, k[:100], omega2[:100], 0, 0)  # compile
 
-        def run(profile=profile):
+        def run(profile=profile, k=k):
             return evaluate(profile, k, omega2, 0, 0)
 
         wall, peak, _ = measure(run, repeat=3)
         label = "halfspace alone" if n_layers == 0 else f"{n_layers} layers over a halfspace"
+        if k_max != 40.0:
+            label += f", k <= {k_max:g} rad/m (no layer opaque)"
         rows.append(dict(stage=f"green's function, {label}", size="1e6 (k, omega) points",
                          wall_s=wall, throughput=N_POINTS / wall, unit="evaluations/s",
                          peak_mb=peak))

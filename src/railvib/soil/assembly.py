@@ -8,6 +8,12 @@ surface, the impedance recursion from the halfspace up instead (cheaper, nothing
 and receivers at depth are nodes of the sub-layered profile (see
 :func:`railvib.soil.layers.discretize`).
 
+Opaque layers: where :math:`\min(\Re\nu_p, \Re\nu_s)\, h > 30` for a layer at or below the
+deeper of the load and receiver nodes, the structure below that layer enters the response only
+through waves that crossed it twice, a relative :math:`e^{-2\nu h} < e^{-60} \approx 10^{-26}`:
+the system is ended there with a halfspace of the layer's material, exact to round-off. At
+large k most points of a grid need one or two layers instead of all of them.
+
 Notation
 --------
 =====  ===========  ==========================================  ========
@@ -15,6 +21,8 @@ k      wavenumber   horizontal wavenumber (complex allowed)      rad/m
 ω²     omega2       squared angular frequency                   rad²/s²
 i_s    i_source     node of the load                            -
 i_r    i_receiver   node of the receiver                        -
+h      thickness    thickness of a (sub-)layer                  m
+ν      -            vertical wavenumbers ν_p, ν_s (stiffness)   rad/m
 F      -            flexibility, modified variables (u_x, i u_z)  m³/N
 =====  ===========  ==========================================  ========
 """
@@ -25,12 +33,13 @@ import numba as nb
 import numpy as np
 
 from railvib.soil.stiffness import (
+    _halfspace,
     _inv,
     _mul,
     _reciprocal,
     _sub,
+    _vertical_wavenumber,
     halfspace_stiffness_psv,
-    halfspace_stiffness_sh,
     layer_stiffness_psv,
 )
 
@@ -38,14 +47,41 @@ __all__ = ["green_points", "psv_determinant"]
 
 _CHUNK = 256
 
+# min(Re ν_p, Re ν_s)·h beyond which a layer hides the structure below it: waves reflected
+# there return through e^{-2νh} < e^{-60} ≈ 1e-26, far below round-off, so the layer is
+# replaced by a halfspace of its material (exact to round-off, and it skips the deeper layers)
+_OPAQUE = 30.0
+
+
+@nb.njit(cache=True, fastmath=True, inline="always")
+def _opaque(k, omega2, thickness, p_slowness2, s_slowness2):
+    """Whether a layer is opaque (see _OPAQUE) at this (k, ω)."""
+    k2 = k * k
+    nu_p = _vertical_wavenumber(k2, omega2 * p_slowness2)
+    nu_s = _vertical_wavenumber(k2, omega2 * s_slowness2)
+    return min(nu_p.real, nu_s.real) * thickness > _OPAQUE
+
+
+@nb.njit(cache=True, fastmath=True, inline="always")
+def _last_node(k, omega2, thickness, p_slowness2, s_slowness2, first):
+    """Node that ends the system: the top of the first opaque layer at or below node `first`
+    (it is given the halfspace of that layer's material), else the top of the halfspace."""
+    n_layer = thickness.shape[0]
+    for i in range(first, n_layer):
+        if _opaque(k, omega2, thickness[i], p_slowness2[i], s_slowness2[i]):
+            return i
+    return n_layer
+
 
 @nb.njit(cache=True, fastmath=True)
 def _solve_point(k, omega2, thickness, mu, p_slowness2, s_slowness2, i_source, i_receiver,
                  work_inv, work_rhs, work_upper, work_sh):
     """Flexibility at node `i_receiver` for unit loads at node `i_source`: block-tridiagonal
-    elimination of the assembled stiffness. Returns (F_xx, F_xz, F_zx, F_zz, F_yy) in
-    modified variables."""
-    n_node = mu.shape[0]
+    elimination of the assembled stiffness, down to the first opaque layer below both nodes.
+    Returns (F_xx, F_xz, F_zx, F_zz, F_yy) in modified variables."""
+    last = _last_node(k, omega2, thickness, p_slowness2, s_slowness2,
+                      max(i_source, i_receiver))
+    n_node = last + 1
     zero = 0.0j
     b = (zero, zero, zero, zero)          # P-SV diagonal block being assembled
     lower = (zero, zero, zero, zero)      # K21 of the layer above the current node
@@ -68,8 +104,7 @@ def _solve_point(k, omega2, thickness, mu, p_slowness2, s_slowness2, i_source, i
             k11_sh = 0.5 * sm_sh
             k12_sh = 0.5 * d_sh
         else:
-            k11 = halfspace_stiffness_psv(k, omega2, mu[i], p_slowness2[i], s_slowness2[i])
-            k11_sh = halfspace_stiffness_sh(k, omega2, mu[i], s_slowness2[i])
+            k11, k11_sh = _halfspace(k, omega2, mu[i], p_slowness2[i], s_slowness2[i])
         # complete the diagonal block of node i, eliminate the coupling to node i-1
         b = (b[0] + k11[0], b[1] + k11[1], b[2] + k11[2], b[3] + k11[3])
         b_sh = b_sh + k11_sh
@@ -117,27 +152,42 @@ def _solve_point(k, omega2, thickness, mu, p_slowness2, s_slowness2, i_source, i
 
 @nb.njit(cache=True, fastmath=True)
 def _solve_surface(k, omega2, thickness, mu, p_slowness2, s_slowness2):
-    """Surface flexibility for a surface load: the impedance recursion from the halfspace up,
-    Z_i = K11 − K12 (K22 + Z_{i+1})^{-1} K21 (no storage, no back-substitution). Returns
+    """Surface flexibility for a surface load: the impedance recursion from the halfspace (or
+    the first opaque layer) up, Z_i = K11 − K12 (K22 + Z_{i+1})^{-1} K21, with symmetric 2x2
+    blocks (K21 = K12^T; no storage, no back-substitution). Returns
     (F_xx, F_xz, F_zx, F_zz, F_yy) in modified variables."""
-    n_node = mu.shape[0]
-    last = n_node - 1
-    z = halfspace_stiffness_psv(k, omega2, mu[last], p_slowness2[last], s_slowness2[last])
-    z_sh = halfspace_stiffness_sh(k, omega2, mu[last], s_slowness2[last])
-    for i in range(n_node - 2, -1, -1):
+    last = _last_node(k, omega2, thickness, p_slowness2, s_slowness2, 0)
+    z, z_sh = _halfspace(k, omega2, mu[last], p_slowness2[last], s_slowness2[last])
+    z0, z1, z2 = z[0], z[1], z[3]
+    for i in range(last - 1, -1, -1):
         sm, df, sm_sh, d_sh = layer_stiffness_psv(
             k, omega2, thickness[i], mu[i], p_slowness2[i], s_slowness2[i])
-        k11 = (0.5 * sm[0], 0.5 * sm[1], 0.5 * sm[2], 0.5 * sm[3])
-        k12 = (0.5 * df[0], -0.5 * df[1], 0.5 * df[2], -0.5 * df[3])
-        k21 = (0.5 * df[0], 0.5 * df[1], -0.5 * df[2], -0.5 * df[3])
-        k22 = (0.5 * sm[0] + z[0], -0.5 * sm[1] + z[1], -0.5 * sm[2] + z[2],
-               0.5 * sm[3] + z[3])
-        z = _sub(k11, _mul(_mul(k12, _inv(k22)), k21))
+        # W = (K22 + Z)^{-1}, K22 = M (K_s + K_a) M / 2, symmetric
+        a0 = 0.5 * sm[0] + z0
+        a1 = -0.5 * sm[1] + z1
+        a2 = 0.5 * sm[3] + z2
+        r = _reciprocal(a0 * a2 - a1 * a1)
+        w0 = a2 * r
+        w1 = -a1 * r
+        w2 = a0 * r
+        # C = K12 = (K_s − K_a) M / 2; Z = K11 − C W C^T
+        c00 = 0.5 * df[0]
+        c01 = -0.5 * df[1]
+        c10 = 0.5 * df[1]
+        c11 = -0.5 * df[3]
+        p00 = c00 * w0 + c01 * w1
+        p01 = c00 * w1 + c01 * w2
+        p10 = c10 * w0 + c11 * w1
+        p11 = c10 * w1 + c11 * w2
+        z0 = 0.5 * sm[0] - (p00 * c00 + p01 * c01)
+        z1 = 0.5 * sm[1] - (p00 * c10 + p01 * c11)
+        z2 = 0.5 * sm[3] - (p10 * c10 + p11 * c11)
         k11_sh = 0.5 * sm_sh
         k12_sh = 0.5 * d_sh
         z_sh = k11_sh - k12_sh * k12_sh * _reciprocal(k11_sh + z_sh)
-    f = _inv(z)
-    return f[0], f[1], f[2], f[3], _reciprocal(z_sh)
+    r = _reciprocal(z0 * z2 - z1 * z1)
+    f1 = -z1 * r
+    return z2 * r, f1, f1, z0 * r, _reciprocal(z_sh)
 
 
 @nb.njit(cache=True, fastmath=True, parallel=True)

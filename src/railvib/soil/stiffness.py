@@ -26,6 +26,18 @@ layer. The stiffness does not depend on the basis, so the basis is chosen for st
 The limit k → 0 (ω > 0) is regular in this basis. The point k = 0, ω = 0 (a rigid-body motion)
 is singular and excluded by the callers.
 
+Cost
+----
+These kernels run once per layer and (k, ω) point, so they are written for speed without
+changing the result beyond round-off: the stiffnesses are symmetric, so only three entries of
+each 2x2 part are formed (the two off-diagonal formulas are averaged); for a thick layer the
+symmetric and antisymmetric parts come from (T0 ± T1)(D0 ± D1)^{-1} and their difference from
+2 (T1 − K_s D1)(D0 − D1)^{-1} (no cancellation, two 2x2 inversions); the square root, the
+exponential (set to 0 below e^{-700}, which keeps subnormal numbers out of the arithmetic) and
+the reciprocal are written out without the special-case branches of the library routines
+(which are kept for magnitudes beyond 1e±150), and the series of (1 − e^{−x})/x is a Horner
+polynomial with real coefficients.
+
 Notation
 --------
 ======  ==============  ==================================================  ========
@@ -52,18 +64,52 @@ _SERIES_LIMIT = 0.1
 
 @nb.njit(cache=True, fastmath=True, inline="always")
 def _vertical_wavenumber(k2, omega2_slowness2):
-    """sqrt(k² − ω²a) on the branch Re ≥ 0 (and Im ≥ 0 on the cut: outgoing waves)."""
-    nu = np.sqrt(k2 - omega2_slowness2)
+    """sqrt(k² − ω²a) on the branch Re ≥ 0 (and Im ≥ 0 on the cut: outgoing waves).
+
+    The principal square root written out, sqrt(z) = t + i y/(2t) with t = sqrt((|z| + x)/2)
+    for x = Re z ≥ 0 (and the mirrored form for x < 0, both free of cancellation); the
+    library routine is kept for |z| beyond 1e±150, where |z|² would overflow or underflow.
+    """
+    z = k2 - omega2_slowness2
+    x = z.real
+    y = z.imag
+    size = abs(x) + abs(y)
+    if size > 1e150 or (size < 1e-150 and size > 0.0):
+        nu = np.sqrt(z)
+    elif size == 0.0:
+        return 0.0j
+    else:
+        t = np.sqrt(0.5 * (np.sqrt(x * x + y * y) + abs(x)))
+        if x >= 0.0:
+            return complex(t, 0.5 * y / t)
+        nu = complex(0.5 * abs(y) / t, t if y >= 0.0 else -t)
     if nu.real < 0.0 or (nu.real == 0.0 and nu.imag < 0.0):
         nu = -nu
     return nu
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
+def _exp_minus(x):
+    """e^{−x} for Re x ≥ 0, set to exactly 0 below e^{−700} (no subnormal arithmetic)."""
+    a = x.real
+    if a > 700.0:
+        return 0.0j
+    m = np.exp(-a)
+    return complex(m * np.cos(x.imag), -m * np.sin(x.imag))
+
+
+@nb.njit(cache=True, fastmath=True, inline="always")
 def _reciprocal(x):
-    """1/x as conj(x)/|x|² (no branches of the general complex division; the magnitudes here
-    stay within 1e±150), an exact zero (an exact pole of the response) mapped to 1e300."""
-    if x.real == 0.0 and x.imag == 0.0:
+    """1/x as conj(x)/|x|² where 1e-150 < |Re x| + |Im x| < 1e150 (no branches of the general
+    complex division; beyond, the library division), an exact zero (an exact pole of the
+    response) mapped to 1e300."""
+    a = x.real
+    b = x.imag
+    m = abs(a) + abs(b)
+    if m > 1e-150 and m < 1e150:
+        r = 1.0 / (a * a + b * b)
+        return complex(a * r, -b * r)
+    if m == 0.0:
         return 1e300 + 0.0j
     return 1.0 / x
 
@@ -75,23 +121,29 @@ def _small(x):
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
-def _one_minus_exp_ratio(x):
-    """(1 − e^{−x}) / x without cancellation for small |x| (complex)."""
-    if _small(x):
-        term = 1.0 + 0.0j
-        total = 1.0 + 0.0j
-        for n in range(2, 13):
-            term = -term * x / n
-            total += term
-        return total
-    return (1.0 - np.exp(-x)) * _reciprocal(x)
+def _one_minus_exp_ratio_series(x):
+    """(1 − e^{−x}) / x = Σ_{m=0}^{11} (−x)^m / (m+1)! for |x| < 0.1 (truncation < 1e-22),
+    by Horner's rule with real coefficients (no complex divisions)."""
+    y = -x
+    t = 1.0 / 479001600.0
+    t = t * y + 1.0 / 39916800.0
+    t = t * y + 1.0 / 3628800.0
+    t = t * y + 1.0 / 362880.0
+    t = t * y + 1.0 / 40320.0
+    t = t * y + 1.0 / 5040.0
+    t = t * y + 1.0 / 720.0
+    t = t * y + 1.0 / 120.0
+    t = t * y + 1.0 / 24.0
+    t = t * y + 1.0 / 6.0
+    t = t * y + 0.5
+    return t * y + 1.0
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
 def _one_minus_exp_ratio_from(x, exp_minus_x):
     """(1 − e^{−x}) / x given e^{−x} (series for small |x|)."""
     if _small(x):
-        return _one_minus_exp_ratio(x)
+        return _one_minus_exp_ratio_series(x)
     return (1.0 - exp_minus_x) * _reciprocal(x)
 
 
@@ -119,10 +171,11 @@ def _psv_basis(k, omega2, p_slowness2, s_slowness2, mu):
 
 @nb.njit(cache=True, fastmath=True, inline="always")
 def _t_times_inverse_d(t11, t12, t21, t22, d11, d12, d21, d22):
-    """T D^{-1} for 2x2 matrices, row-major tuples."""
+    """T D^{-1} for 2x2 matrices whose product is symmetric (a stiffness), symmetrised: the
+    off-diagonal entries are both set to their mean. Row-major 4-tuple."""
     r = _reciprocal(d11 * d22 - d12 * d21)
-    return ((t11 * d22 - t12 * d21) * r, (t12 * d11 - t11 * d12) * r,
-            (t21 * d22 - t22 * d21) * r, (t22 * d11 - t21 * d12) * r)
+    off = 0.5 * ((t12 * d11 - t11 * d12) + (t21 * d22 - t22 * d21)) * r
+    return ((t11 * d22 - t12 * d21) * r, off, off, (t22 * d11 - t21 * d12) * r)
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
@@ -149,9 +202,10 @@ def layer_stiffness_psv(k, omega2, thickness, mu, p_slowness2, s_slowness2):
     With K_s, K_a the 2x2 stiffnesses of the motions symmetric and antisymmetric about the
     mid-plane, the 4x4 layer matrix is K11 = (K_s + K_a)/2, K12 = (K_s − K_a) M / 2,
     K21 = M (K_s − K_a) / 2, K22 = M (K_s + K_a) M / 2 with M = diag(1, −1) [Pa·rad/m per unit
-    modified displacement]. Returns K_s + K_a and K_s − K_a (row-major 4-tuples; the
-    difference is formed without cancellation for thick layers), then the SH pair
-    (K_s + K_a, K_s − K_a), with K11 = K22 = (K_s + K_a)/2 and K12 = K21 = (K_s − K_a)/2.
+    modified displacement]. Returns K_s + K_a and K_s − K_a (row-major 4-tuples, symmetric:
+    entry 2 equals entry 1; the difference is formed without cancellation for thick layers),
+    then the SH pair (K_s + K_a, K_s − K_a), with K11 = K22 = (K_s + K_a)/2 and
+    K12 = K21 = (K_s − K_a)/2.
     """
     h = thickness
     nu_p, nu_s, delta, d2x, d2z, t2x, t2z, tau1, tau2 = _psv_basis(
@@ -159,31 +213,31 @@ def layer_stiffness_psv(k, omega2, thickness, mu, p_slowness2, s_slowness2):
     # S branch point of this layer (ν_s = 0): nudge it, the result is even in ν_s
     if (abs(nu_s.real) + abs(nu_s.imag)) * h < 1e-7:
         nu_s = (1e-7 / h) + 0.0j
-    ep = np.exp(-nu_p * h)
-    es = np.exp(-nu_s * h)
+    ep = _exp_minus(nu_p * h)
+    es = _exp_minus(nu_s * h)
     gp = _one_minus_exp_ratio_from(nu_p * h, ep)
     gs = _one_minus_exp_ratio_from(nu_s * h, es)
     one_m_es = nu_s * h * gs
     x = delta * h
     if _small(x):
-        e = -h * ep * _one_minus_exp_ratio(x)
+        e = -h * ep * _one_minus_exp_ratio_series(x)
     else:
         e = (es - ep) * _reciprocal(delta)
     if abs(ep.real) + abs(ep.imag) + abs(es.real) + abs(es.imag) < 1e-3:
         # thick layer: with (T0, D0) the face's own terms (those of a halfspace) and (T1, D1)
-        # the mirrored terms of the other face, X = D0^{-1} D1 is small and
-        #   K_s ± K_a = 2 (T0 − T1 X or T1 − T0 X) (I − X²)^{-1} D0^{-1},
-        # which forms the coupling K_s − K_a without cancellation
-        d0_inv = _inv((k, d2x, nu_p, d2z))
-        t0 = (-tau1, -t2x, -tau2, -t2z)
+        # the mirrored terms of the other face, K_s = (T0 + T1)(D0 + D1)^{-1},
+        # K_a = (T0 − T1)(D0 − D1)^{-1} and K_s − K_a = 2 (T1 − K_s D1)(D0 − D1)^{-1},
+        # which forms the coupling, of order e^{-ν h}, without cancellation
+        d1 = (k * ep, d2x * es + k * e, -nu_p * ep, -(d2z * es + nu_p * e))
         t1 = (tau1 * ep, t2x * es + tau1 * e, -tau2 * ep, -(t2z * es + tau2 * e))
-        x = _mul(d0_inv, (k * ep, d2x * es + k * e, -nu_p * ep, -(d2z * es + nu_p * e)))
-        x2 = _mul(x, x)
-        w = _mul(_inv((1.0 - x2[0], -x2[1], -x2[2], 1.0 - x2[3])), d0_inv)
-        total = _mul(_sub(t0, _mul(t1, x)), w)
-        diff = _mul(_sub(t1, _mul(t0, x)), w)
-        total = (2.0 * total[0], 2.0 * total[1], 2.0 * total[2], 2.0 * total[3])
-        diff = (2.0 * diff[0], 2.0 * diff[1], 2.0 * diff[2], 2.0 * diff[3])
+        ks = _t_times_inverse_d(t1[0] - tau1, t1[1] - t2x, t1[2] - tau2, t1[3] - t2z,
+                                k + d1[0], d2x + d1[1], nu_p + d1[2], d2z + d1[3])
+        q = (k - d1[0], d2x - d1[1], nu_p - d1[2], d2z - d1[3])
+        ka = _t_times_inverse_d(-tau1 - t1[0], -t2x - t1[1], -tau2 - t1[2], -t2z - t1[3],
+                                q[0], q[1], q[2], q[3])
+        c = _sub(t1, _mul(ks, d1))
+        diff = _t_times_inverse_d(2.0 * c[0], 2.0 * c[1], 2.0 * c[2], 2.0 * c[3],
+                                  q[0], q[1], q[2], q[3])
     else:
         # symmetric part
         ks = _t_times_inverse_d(
@@ -197,22 +251,28 @@ def layer_stiffness_psv(k, omega2, thickness, mu, p_slowness2, s_slowness2):
             -tau2 * h * gp, -(t2z * one_m_es - tau2 * e),
             k * h * gp, d2x * one_m_es - k * e,
             1.0 + ep, d2z * (1.0 + es) + nu_p * e)
-        total = (ks[0] + ka[0], ks[1] + ka[1], ks[2] + ka[2], ks[3] + ka[3])
         diff = _sub(ks, ka)
-    r_1e = _reciprocal(1.0 + es)
-    r_hg = _reciprocal(h * gs)
-    sh_s = mu * nu_s * nu_s * h * gs * r_1e
-    sh_a = mu * (1.0 + es) * r_hg
-    sh_diff = -4.0 * mu * es * r_hg * r_1e
-    return total, diff, sh_s + sh_a, sh_diff
+    total = (ks[0] + ka[0], ks[1] + ka[1], ks[2] + ka[2], ks[3] + ka[3])
+    # SH: K_s = μ ν_s tanh(ν_s h/2), K_a = μ ν_s coth(ν_s h/2), written with
+    # r = 1 / ((1 + e_s) h g_s) = ν_s / ((1 + e_s)(1 − e_s))
+    r = _reciprocal((1.0 + es) * h * gs)
+    sh_total = 2.0 * mu * (1.0 + es * es) * r
+    sh_diff = -4.0 * mu * es * r
+    return total, diff, sh_total, sh_diff
+
+
+@nb.njit(cache=True, fastmath=True, inline="always")
+def _halfspace(k, omega2, mu, p_slowness2, s_slowness2):
+    """P-SV (row-major 4-tuple, symmetric) and SH stiffness of a halfspace at its top."""
+    nu_p, nu_s, _, d2x, d2z, t2x, t2z, tau1, tau2 = _psv_basis(
+        k, omega2, p_slowness2, s_slowness2, mu)
+    return _t_times_inverse_d(-tau1, -t2x, -tau2, -t2z, k, d2x, nu_p, d2z), mu * nu_s
 
 
 @nb.njit(cache=True, fastmath=True)
 def halfspace_stiffness_psv(k, omega2, mu, p_slowness2, s_slowness2):
     """2x2 P-SV stiffness of a halfspace at its top (row-major 4-tuple)."""
-    nu_p, _, _, d2x, d2z, t2x, t2z, tau1, tau2 = _psv_basis(
-        k, omega2, p_slowness2, s_slowness2, mu)
-    return _t_times_inverse_d(-tau1, -t2x, -tau2, -t2z, k, d2x, nu_p, d2z)
+    return _halfspace(k, omega2, mu, p_slowness2, s_slowness2)[0]
 
 
 @nb.njit(cache=True, fastmath=True)

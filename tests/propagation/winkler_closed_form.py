@@ -20,38 +20,16 @@ from __future__ import annotations
 
 import numpy as np
 
-BEAM = {"bending_stiffness": 6.4e6, "mass_per_length": 60.0, "foundation_stiffness": 1e8,
-        "foundation_damping": 1.55e4}
-"""A rail-like beam (UIC 60 bending stiffness and mass) on a stiff foundation, damping ratio
-about 0.1 (illustrative values)."""
+# one implementation of the closed forms, shared with the validation report
+from railvib.validation.checks.references_propagation import BEAM
+from railvib.validation.checks.references_propagation import (
+    beam_receptance_wavenumber as receptance_wavenumber,
+)
+from railvib.validation.checks.references_propagation import (
+    fryba_moving_response as moving_harmonic_response,
+)
 
-
-def receptance_wavenumber(wavenumber, frequency, *, bending_stiffness, mass_per_length,
-                          foundation_stiffness, foundation_damping):
-    """H̃(k, ω) [m²/N] on the broadcast shape of `wavenumber` [rad/m] and `frequency` [Hz]."""
-    omega = 2 * np.pi * np.asarray(frequency, dtype=float)
-    k = np.asarray(wavenumber, dtype=float)
-    return 1.0 / (bending_stiffness * k**4 - mass_per_length * omega**2
-                  + 1j * omega * foundation_damping + foundation_stiffness)
-
-
-def moving_harmonic_response(offset, *, speed, load_omega, bending_stiffness, mass_per_length,
-                             foundation_stiffness, foundation_damping):
-    """I(s) and dI/ds for offsets s = y − y_0 − v t [m] (arrays of the shape of `offset`)."""
-    EI, m, K, c = bending_stiffness, mass_per_length, foundation_stiffness, foundation_damping
-    v, W = speed, load_omega
-    coefficients = np.array([EI, 0.0, -m * v**2, -2 * m * W * v + 1j * c * v,
-                             K - m * W**2 + 1j * c * W], dtype=complex)
-    roots = np.roots(coefficients)
-    derivative = np.polyval(np.polyder(coefficients), roots)
-    s = np.asarray(offset, dtype=float)[..., None]
-    below, above = roots.imag < 0, roots.imag > 0
-    terms = np.exp(-1j * roots * s) / derivative
-    value = np.where(s[..., 0] >= 0, -1j * np.sum(terms * below, axis=-1),
-                     1j * np.sum(terms * above, axis=-1))
-    slope = np.where(s[..., 0] >= 0, -1j * np.sum(-1j * roots * terms * below, axis=-1),
-                     1j * np.sum(-1j * roots * terms * above, axis=-1))
-    return value, slope
+__all__ = ["BEAM", "moving_harmonic_response", "point_receptance", "receptance_wavenumber"]
 
 
 def point_receptance(offset, frequency, **beam):

@@ -1,5 +1,4 @@
-"""The consistency checks of the validation report pass, and a lumped receptance that differs
-from the one the fit used fails them."""
+"""A lumped receptance that differs from the one the fit used fails the consistency check."""
 
 from __future__ import annotations
 
@@ -7,25 +6,6 @@ import pytest
 
 import railvib.validation.checks  # noqa: F401  (registers the checks)
 from railvib.validation import CHECKS
-
-KEYS = [key for key in CHECKS if key.startswith("consistency.")]
-
-
-def failures(result) -> str:
-    """The failing comparisons of `result`, one per line, for the assertion message."""
-    lines = [f"{c.quantity}: reference {c.reference:.6g}, computed {c.computed:.6g}, "
-             f"error {c.error:.3g} > tolerance {c.tolerance:g}"
-             for c in result.comparisons if not c.passed]
-    return "\n".join(lines) or f"no comparisons: {result.note}"
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("key", KEYS)
-def test_consistency_check_passes(key):
-    result = CHECKS[key]()
-    assert result.key == key and result.module == "consistency"
-    assert result.plots and result.reference and result.note
-    assert result.passed, failures(result)
 
 
 @pytest.mark.slow

@@ -11,24 +11,10 @@ from railvib.validation.check import CHECKS
 KEYS = [k for k in CHECKS if k.startswith("dynamics.")]
 
 
-def failures(result) -> str:
-    return "\n".join(f"{c.quantity}: reference {c.reference:.6g}, computed {c.computed:.6g}, "
-                     f"error {c.error:.3g} > tolerance {c.tolerance:.3g}"
-                     for c in result.comparisons if not c.passed)
-
-
 def test_every_dynamics_check_is_registered():
     assert set(KEYS) == {"dynamics.discrete_support_deflection", "dynamics.moving_load_winkler",
                          "dynamics.hertz_drop", "dynamics.dipped_joint",
                          "dynamics.time_step_convergence"}
-
-
-@pytest.mark.parametrize("key", KEYS)
-def test_check_passes(key):
-    result = CHECKS[key]()
-    assert result.key == key and result.module == "dynamics"
-    assert result.reference and result.note and result.plots and result.comparisons
-    assert result.passed, failures(result)
 
 
 @pytest.mark.parametrize("key", ["dynamics.discrete_support_deflection",

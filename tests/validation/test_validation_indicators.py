@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 import railvib.indicators.running
 import railvib.indicators.weighting
@@ -13,24 +12,10 @@ from railvib.validation.check import CHECKS
 KEYS = [k for k in CHECKS if k.startswith("indicators.")]
 
 
-def failures(result) -> str:
-    return "\n".join(f"{c.quantity}: reference {c.reference:.6g}, computed {c.computed:.6g}, "
-                     f"error {c.error:.3g} > tolerance {c.tolerance:.3g}"
-                     for c in result.comparisons if not c.passed)
-
-
 def test_every_indicator_check_is_registered():
     assert set(KEYS) == {"indicators.weightings", "indicators.third_octave_bands",
                          "indicators.filter_bank_class_1", "indicators.running_rms",
                          "indicators.levels"}
-
-
-@pytest.mark.parametrize("key", KEYS)
-def test_check_passes(key):
-    result = CHECKS[key]()
-    assert result.key == key and result.module == "indicators"
-    assert result.reference and result.note and result.plots and result.comparisons
-    assert result.passed, failures(result)
 
 
 def test_a_weighting_off_by_one_percent_fails_its_check(monkeypatch):

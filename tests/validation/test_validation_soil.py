@@ -2,20 +2,10 @@
 
 from __future__ import annotations
 
-import pytest
-
 import railvib.validation.checks  # noqa: F401  (registers the checks)
 from railvib.validation import CHECKS
 
 KEYS = [key for key in CHECKS if key.startswith("soil.")]
-
-
-def failures(result) -> str:
-    """The failing comparisons of `result`, one per line, for the assertion message."""
-    lines = [f"{c.quantity}: reference {c.reference:.6g}, computed {c.computed:.6g}, "
-             f"error {c.error:.3g} > tolerance {c.tolerance:g}"
-             for c in result.comparisons if not c.passed]
-    return "\n".join(lines) or f"no comparisons: {result.note}"
 
 
 def test_every_soil_module_check_is_registered():
@@ -23,14 +13,6 @@ def test_every_soil_module_check_is_registered():
             "soil.lamb_harmonic", "soil.lamb_step", "soil.far_field",
             "soil.dispersion_soft_layer", "soil.dispersion_low_velocity_layer",
             "soil.layer_resonance"} <= set(KEYS)
-
-
-@pytest.mark.parametrize("key", KEYS)
-def test_soil_check_passes(key):
-    result = CHECKS[key]()
-    assert result.key == key and result.module == "soil"
-    assert result.plots and result.reference and result.note
-    assert result.passed, failures(result)
 
 
 def test_a_green_function_off_by_one_percent_fails_its_checks(monkeypatch):

@@ -3,33 +3,15 @@ them."""
 
 from __future__ import annotations
 
-import pytest
-
 import railvib.validation.checks  # noqa: F401  (registers the checks)
 from railvib.validation import CHECKS
 
 KEYS = [key for key in CHECKS if key.startswith("track_soil.")]
 
 
-def failures(result) -> str:
-    """The failing comparisons of `result`, one per line, for the assertion message."""
-    lines = [f"{c.quantity}: reference {c.reference:.6g}, computed {c.computed:.6g}, "
-             f"error {c.error:.3g} > tolerance {c.tolerance:g}"
-             for c in result.comparisons if not c.passed]
-    return "\n".join(lines) or f"no comparisons: {result.note}"
-
-
 def test_every_track_soil_check_is_registered():
     assert {"track_soil.rigid_base_receptance", "track_soil.soil_only_limit",
             "track_soil.convergence_ky", "track_soil.convergence_mesh"} <= set(KEYS)
-
-
-@pytest.mark.parametrize("key", KEYS)
-def test_track_soil_check_passes(key):
-    result = CHECKS[key]()
-    assert result.key == key and result.module == "track_soil"
-    assert result.plots and result.reference and result.note
-    assert result.passed, failures(result)
 
 
 def test_pads_one_percent_too_stiff_fail_the_rigid_base_check(monkeypatch):

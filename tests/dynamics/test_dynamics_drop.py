@@ -1,35 +1,19 @@
 """Hertz drop test: a rigid mass under a constant load meets a rigid flat with a velocity v0;
-the compiled loop against the closed form of the conservative Hertz impact."""
+the compiled loop against the closed form of the conservative Hertz impact (energy at the peak,
+contact time by quadrature: :func:`railvib.validation.checks.references_dynamics.hertz_impact`,
+shared with the validation report)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-import scipy.integrate
-import scipy.optimize
 
 from railvib.contact import hertz_constant
 from railvib.dynamics.rigid import rigid_rail_passage
+from railvib.validation.checks.references_dynamics import hertz_impact  # the closed form
 from railvib.vehicle import preset
 
 G = 9.81
-
-
-def closed_form(*, mass, load, hertz, v0):
-    """Peak compression, peak force and contact time of m δ'' = W - K δ^1.5 with δ(0) = 0,
-    δ'(0) = v0: energy ½ m v0² + W δ = (2/5) K δ^2.5 at the peak, and the contact time twice
-    the quarter-cycle integral of dδ / δ'."""
-    def energy(delta):
-        return 0.5 * mass * v0**2 + load * delta - 0.4 * hertz * delta**2.5
-
-    peak = scipy.optimize.brentq(energy, 1e-9, 1e-2, xtol=1e-16, rtol=1e-15)
-
-    def dt_ddelta(s):        # δ = peak (1 - s²) removes the 1/sqrt endpoint singularity
-        delta = peak * (1 - s * s)
-        return 2 * peak * s / np.sqrt(2 * energy(delta) / mass)
-
-    time, _ = scipy.integrate.quad(dt_ddelta, 0, 1, epsabs=0, epsrel=1e-12, limit=200)
-    return peak, hertz * peak**1.5, 2 * time
 
 
 def test_hertz_drop_against_closed_form():
@@ -38,7 +22,7 @@ def test_hertz_drop_against_closed_form():
     W = float(wheel.static_wheel_loads()[0])              # sprung load + m g
     K = hertz_constant(0.34, 0.3)
     v0 = 0.5
-    peak, force_peak, contact_time = closed_form(mass=m, load=W, hertz=K, v0=v0)
+    peak, force_peak, contact_time = hertz_impact(mass=m, load=W, hertz=K, v0=v0)
     dt = contact_time / 4000
     grid = np.array([-1.0, 0.0, 1.0])
     time, force, wheel_z, _ = rigid_rail_passage(

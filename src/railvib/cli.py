@@ -104,6 +104,8 @@ def run(
     if not quiet:
         Console(highlight=False, markup=False, width=max(out.width, 130)).print(
             summary_table(results))
+        for warning in json.loads(results.attrs.get("warnings", "[]") or "[]"):
+            out.print(f"warning: {warning}", style="yellow", markup=False, highlight=False)
         out.print(f"results written to {output}: results.nc, summary.csv, report.html, figures/")
 
 

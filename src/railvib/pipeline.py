@@ -27,6 +27,7 @@ wavenumber domain (:mod:`railvib.moving`, :mod:`railvib.propagation.moving_sourc
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -38,6 +39,7 @@ import numpy as np
 import xarray as xr
 
 from railvib.errors import InputError, NotImplementedStepError
+from railvib.run_warnings import run_warnings
 from railvib.scenario import Scenario
 from railvib.scenario.defects import defect_location
 
@@ -249,7 +251,8 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
 
 def _merge_results(forces, mobilities, velocity, indicators, scenario, models,
                    extra=()) -> xr.Dataset:
-    keep = ["contact_force", "dynamic_force", "static_wheel_load"]
+    keep = ["contact_force", "dynamic_force", "static_wheel_load", "loss_wheel", "loss_start",
+            "loss_end"]
     force_part = forces[[n for n in keep if n in forces]].rename({"time": "force_time"})
     mobility_part = mobilities[["mobility", "track_receptance"]].assign_coords(
         receiver=velocity["receiver"].values)
@@ -276,7 +279,8 @@ def _merge_results(forces, mobilities, velocity, indicators, scenario, models,
         foundation_fitting_error=float(forces.attrs.get("foundation_fitting_error", np.nan)),
         mobility_ky_relative_error=float(mobilities.attrs.get("ky_relative_error", np.nan)),
         source_position=models.source_position,
-        notes="; ".join(models.notes))
+        notes="; ".join(models.notes),
+        warnings=json.dumps(run_warnings(scenario, models, forces, mobilities)))
     return dataset
 
 

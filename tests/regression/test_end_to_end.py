@@ -61,6 +61,10 @@ def test_physics_of_the_default_case(default_run):
     assert np.all(np.abs(results["dynamic_force"].mean("force_time").values) < 0.02 * static)
     scenario = json.loads(results.attrs["scenario"])
     assert scenario["vehicle"]["preset"] == "t2000"
+    # the 2 mm step up throws the wheels off the rail for a few ms after the impact: the run
+    # says so (and the report shows it), with the contact-loss intervals in the results
+    warnings = json.loads(results.attrs["warnings"])
+    assert any("lost contact" in w for w in warnings) and results["loss_wheel"].size > 0
 
 
 @pytest.mark.slow
@@ -98,4 +102,4 @@ def test_the_report_loads_in_a_browser_and_shows_every_figure(default_run):
     for image in page.images:
         assert image["complete"] and image["width"] > 100 and image["height"] > 100, image
         assert image["shown"] > 0, image
-    assert {"Indicators", "Figures", "Scenario"} <= set(page.headings)
+    assert {"Warnings", "Indicators", "Figures", "Scenario"} <= set(page.headings)

@@ -27,6 +27,7 @@ body { font-family: system-ui, sans-serif; max-width: 60rem; margin: 2rem auto; 
 table { border-collapse: collapse; margin: 1rem 0; } td, th { border: 1px solid #ccc;
 padding: 0.2rem 0.6rem; text-align: left; } pre { background: #f6f6f6; padding: 1rem;
 overflow-x: auto; } figure { margin: 1.5rem 0; } img { max-width: 100%; }
+ul.warnings { background: #fff6e0; border-left: 4px solid #e0a000; padding: 0.6rem 2rem; }
 """
 
 
@@ -43,6 +44,7 @@ def build_report(dataset: xr.Dataset, directory: str | Path, *, figures: bool = 
              f"conventions: {html.escape(dataset.attrs.get('railvib_conventions', ''))}</p>"]
     if scenario.get("description"):
         parts.append(f"<p>{html.escape(scenario['description'])}</p>")
+    parts.append(_warnings(dataset))
     parts.append(_indicator_table(dataset))
     parts.append("<h2>Variables</h2>" + _variable_table(dataset))
     if figures:
@@ -71,6 +73,47 @@ def build_report(dataset: xr.Dataset, directory: str | Path, *, figures: bool = 
     return write_text_atomic(directory / "report.html", page)
 
 
+STANDARDS = {
+    "ppv": "peak of each component; the quantity of DIN 4150-3 and of most building-damage "
+           "guidelines",
+    "ppv_vector": "peak of the vector sum of the three components",
+    "mtvv": "ISO 2631-1:1997 §6.3.2: largest 1 s running RMS (linear integration), here of the "
+            "unweighted velocity, as the method paper reports it",
+    "mtvv_wm": "ISO 2631-1 running RMS (1 s, linear) of the acceleration weighted by Wm "
+               "(ISO 2631-2:2003), buildings",
+    "vdb": "FTA Transit Noise and Vibration Impact Assessment Manual (2018): largest 1 s "
+           "running RMS velocity level, dB re 1 µin/s",
+    "kb_fmax": "DIN 4150-2:1999: largest KB_F (KB weighting, 0.125 s exponential running RMS)",
+    "din4150_3_dominant_frequency": "DIN 4150-3:2016: frequency of the largest spectral "
+                                    "amplitude, which selects the guideline value",
+    "din4150_3_limit": "DIN 4150-3:2016 Table 1, short-term vibration at the foundation, "
+                       "category 2 (dwellings)",
+    "din4150_3_ratio": "PPV over the DIN 4150-3 guideline value (above 1: exceeded)",
+    "din4150_3_passed": "1 when the PPV is within the DIN 4150-3 guideline value",
+}
+"""The standard behind each indicator of the summary, as the report's legend states it."""
+
+
+def _warnings(dataset: xr.Dataset) -> str:
+    warnings = json.loads(dataset.attrs.get("warnings", "[]") or "[]")
+    if not warnings:
+        return ""
+    items = "".join(f"<li>{html.escape(w)}</li>" for w in warnings)
+    return f"<h2>Warnings</h2><ul class='warnings'>{items}</ul>"
+
+
+def _standards_table(dataset: xr.Dataset) -> str:
+    rows = [f"<tr><td>{html.escape(name)}</td>"
+            f"<td>{html.escape(str(dataset[name].attrs.get('long_name', '')))}</td>"
+            f"<td>{html.escape(str(dataset[name].attrs.get('units', '')))}</td>"
+            f"<td>{html.escape(text)}</td></tr>"
+            for name, text in STANDARDS.items() if name in dataset]
+    if not rows:
+        return ""
+    return ("<table><tr><th>indicator</th><th>meaning</th><th>units</th><th>standard</th></tr>"
+            + "".join(rows) + "</table>")
+
+
 def _indicator_table(dataset: xr.Dataset) -> str:
     from railvib.pipeline import summary_rows
 
@@ -81,7 +124,8 @@ def _indicator_table(dataset: xr.Dataset) -> str:
     body = "".join("<tr>" + "".join(
         f"<td>{v:.4g}</td>" if isinstance(v, float) else f"<td>{html.escape(str(v))}</td>"
         for v in row.values()) + "</tr>" for row in rows)
-    return f"<h2>Indicators</h2><table><tr>{header}</tr>{body}</table>"
+    return (f"<h2>Indicators</h2><table><tr>{header}</tr>{body}</table>"
+            + _standards_table(dataset))
 
 
 def _variable_table(dataset: xr.Dataset) -> str:

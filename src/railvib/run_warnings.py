@@ -1,0 +1,75 @@
+"""Warnings of a run: what a reader of the results must know before trusting a number.
+
+Each warning is one sentence, stored in the results (attribute ``warnings``, a JSON list), shown
+at the top of ``report.html`` and printed by ``railvib run``:
+
+* loss of contact between a wheel and the rail (from the vehicle/track simulation): the force
+  after it is an impact, and a larger defect or speed makes it worse;
+* a lumped foundation that follows the 2.5D track receptance with an error above
+  :data:`FOUNDATION_ERROR_LIMIT` (the forces then rest on a poorer track model);
+* a k_y integral of the transfer mobilities whose error estimate exceeds the asked tolerance;
+* the fixed source at a speed that is no longer small against the slowest Rayleigh wave
+  (above :data:`FIXED_SOURCE_SPEED_RATIO` of it), where the motion of the forces matters;
+* the notes of the model set-up (several defects with a fixed source, ...).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["FIXED_SOURCE_SPEED_RATIO", "FOUNDATION_ERROR_LIMIT", "run_warnings"]
+
+FOUNDATION_ERROR_LIMIT = 0.10
+"""Fitting error ε of the lumped foundation above which a warning is given (the validation
+report's bound for the default case)."""
+
+FIXED_SOURCE_SPEED_RATIO = 0.2
+"""v / C_R above which the fixed source is flagged: the Doppler factor of the waves leaving
+along the track, 1 ± v/C_R, then shifts the spectrum by more than 20 %."""
+
+
+def contact_loss_warnings(forces) -> list[str]:
+    """One warning per wheel that lost contact: how often, for how long, where first."""
+    if "loss_wheel" not in forces or forces["loss_wheel"].size == 0:
+        return []
+    wheels = forces["loss_wheel"].values
+    duration = forces["loss_end"].values - forces["loss_start"].values
+    time = forces["time"].values
+    out = []
+    for wheel in np.unique(wheels):
+        mine = wheels == wheel
+        first = float(forces["loss_start"].values[mine].min())
+        position = float(np.interp(first, time, forces["wheel_position"].values[wheel - 1]))
+        count = int(np.count_nonzero(mine))
+        out.append(f"wheel {wheel} lost contact with the rail {count} time"
+                   f"{'s' if count > 1 else ''} ({1e3 * duration[mine].sum():.2f} ms in all, "
+                   f"the longest {1e3 * duration[mine].max():.2f} ms), first at "
+                   f"y = {position:.3g} m: the forces after it are impacts")
+    return out
+
+
+def run_warnings(scenario, models, forces, mobilities) -> list[str]:
+    """The warnings of a run (module docstring), in the order of the pipeline."""
+    from railvib.soil.rayleigh import halfspace_rayleigh_velocity
+
+    out = contact_loss_warnings(forces)
+    error = float(forces.attrs.get("foundation_fitting_error", np.nan))
+    if np.isfinite(error) and error > FOUNDATION_ERROR_LIMIT:
+        out.append(f"the lumped foundation follows the 2.5D track receptance with an error of "
+                   f"{error:.1%} (above {FOUNDATION_ERROR_LIMIT:.0%}): the forces rest on a "
+                   "poorer track model; give the foundation explicitly or check the site")
+    achieved = float(mobilities.attrs.get("ky_relative_error", np.nan))
+    asked = float(mobilities.attrs.get("tolerance", np.nan))
+    if np.isfinite(achieved) and np.isfinite(asked) and achieved > asked:
+        out.append(f"the k_y integral of the transfer mobilities reached an estimated error of "
+                   f"{achieved:.2g}, above the tolerance {asked:.2g}")
+    slowest = min(models.soil.layers, key=lambda layer: layer.shear_wave_velocity)
+    rayleigh = float(halfspace_rayleigh_velocity(slowest.shear_wave_velocity,
+                                                 slowest.compression_wave_velocity))
+    speed = scenario.analysis.speed
+    if scenario.analysis.source_model == "fixed" and speed > FIXED_SOURCE_SPEED_RATIO * rayleigh:
+        out.append(f"fixed source at {speed:.3g} m/s, {speed / rayleigh:.0%} of the slowest "
+                   f"layer's Rayleigh speed ({rayleigh:.0f} m/s): the motion of the forces "
+                   "matters; source_model = 'moving' accounts for it")
+    out.extend(models.notes)
+    return out

@@ -1,0 +1,63 @@
+"""The warnings of a run, from synthetic simulation and mobility results."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import xarray as xr
+
+from railvib.run_warnings import contact_loss_warnings, run_warnings
+from railvib.soil import Layer, SoilProfile
+
+SPEED = 10.0  # [m/s]
+
+
+def _forces(intervals, *, fitting_error=0.05):
+    time = np.arange(0.0, 1.0, 1e-3)
+    wheels, starts, ends = zip(*intervals, strict=True) if intervals else ((), (), ())
+    return xr.Dataset(
+        {"wheel_position": (("wheel", "time"), np.array([[-1.0], [-3.0]]) + SPEED * time),
+         "loss_wheel": (("loss",), np.array(wheels, dtype=int)),
+         "loss_start": (("loss",), np.array(starts, dtype=float)),
+         "loss_end": (("loss",), np.array(ends, dtype=float))},
+        coords={"time": time}, attrs={"foundation_fitting_error": fitting_error})
+
+
+def _run(*, speed=SPEED, source_model="fixed", notes=()):
+    scenario = SimpleNamespace(analysis=SimpleNamespace(speed=speed, source_model=source_model))
+    soil = SoilProfile([Layer(2.0, 150.0, 300.0, 1800.0, 0.03), Layer(1.0, 300.0, 600.0, 2000.0)])
+    return scenario, SimpleNamespace(soil=soil, notes=list(notes))
+
+
+def test_each_wheel_that_lost_contact_is_reported_with_how_long_and_where():
+    forces = _forces([(1, 0.100, 0.1012), (1, 0.150, 0.1505), (2, 0.300, 0.3008)])
+    first, second = contact_loss_warnings(forces)
+    # wheel 1: twice, 1.2 + 0.5 ms, first at t = 0.1 s, where it is at -1 + 10 x 0.1 = 0 m
+    assert first.startswith("wheel 1 lost contact with the rail 2 times (1.70 ms in all, "
+                            "the longest 1.20 ms), first at y = 0 m")
+    assert second.startswith("wheel 2 lost contact with the rail 1 time (0.80 ms in all")
+    assert "y = 0 m" in second  # -3 + 10 x 0.3 = 0 m
+    assert contact_loss_warnings(_forces([])) == []
+
+
+def test_a_poor_foundation_fit_an_unconverged_integral_and_a_fast_fixed_source_are_flagged():
+    scenario, models = _run(speed=40.0, notes=["fixed source: all wheel forces act at the first "
+                                               "defect, y = 0 m"])
+    mobilities = xr.Dataset(attrs={"ky_relative_error": 3e-3, "tolerance": 1e-3})
+    warnings = run_warnings(scenario, models, _forces([], fitting_error=0.15), mobilities)
+    assert len(warnings) == 4
+    assert "error of 15.0% (above 10%)" in warnings[0]
+    assert "estimated error of 0.003, above the tolerance 0.001" in warnings[1]
+    # the top layer's Rayleigh speed (nu = 1/3): 0.932 x 150 = 140 m/s; 40 m/s is 29 % of it
+    assert "fixed source at 40 m/s, 29% of the slowest layer's Rayleigh speed (140 m/s)" \
+        in warnings[2]
+    assert warnings[3].startswith("fixed source: all wheel forces")
+
+
+def test_a_clean_run_has_no_warning():
+    scenario, models = _run()
+    mobilities = xr.Dataset(attrs={"ky_relative_error": 5e-4, "tolerance": 1e-3})
+    assert run_warnings(scenario, models, _forces([]), mobilities) == []
+    moving, models = _run(speed=40.0, source_model="moving")
+    assert run_warnings(moving, models, _forces([]), mobilities) == []

@@ -188,11 +188,13 @@ def _rayleigh_far_field(omega, r, damping=0.0):
 def test_far_field_is_the_rayleigh_wave_with_sqrt_r_decay():
     f = 50.0
     omega = 2 * np.pi * f
-    r = np.array([120.0, 240.0, 480.0])  # ks r = 380 to 1500
+    r = np.array([240.0, 480.0, 960.0])  # ks r = 750 to 3000
     ours = _displacement(POISSON_QUARTER, f, r)[:, 0]
     ref = _rayleigh_far_field(omega, r)
-    # what is left is the body waves (r^-2 at the surface against r^-1/2): measured 8e-4 at
-    # 120 m, 1e-4 at 480 m (the integration itself is converged to ~1e-6 here)
+    # what is left is the body waves, relative to the Rayleigh wave as (ks r)^-3/2, oscillating
+    # with distance: on a dense grid its envelope is 1.9e-3 at 127 m (so a test nearer than
+    # ~200 m would pass or fail by where its points fall), 7e-4 at 240 m, 1e-4 at 960 m (the
+    # integration itself is converged to ~1e-6 here)
     np.testing.assert_allclose(ours, ref, rtol=1.5e-3, atol=0)
     assert abs(ours[-1] / ref[-1] - 1) < 3e-4
     ratio = np.abs(ours[1:] / ours[:-1])

@@ -10,9 +10,13 @@ The grid
 * Spacing :math:`\Delta k = 2\pi / L`, with L = ``analysis.moving_period_length``: the discrete
   problem is periodic along the track with period L (images of the vehicle every L), so L must
   exceed the distance over which a wheel's response matters. A Rayleigh wave at f decays as
-  :math:`e^{-\beta\omega r / C_R}`: with L = 200 m, β = 0.02–0.04 and C_R ≈ 140 m/s, an image is
-  below 12 % of the direct wave at 10 Hz and below 0.1 % at 40 Hz, before geometric spreading.
-  M̃ is computed on exactly the wavenumbers of the combination's sum (no interpolation in k).
+  :math:`e^{-\beta\omega r / C_R}`: with L = 200 m and C_R ≈ 140 m/s an image is at 17 % of
+  the direct wave at 10 Hz for β = 0.02 (3 % for β = 0.04) and below 0.1 % at 40 Hz, before
+  geometric spreading. Measured on the default case (the fixed-source mobility rebuilt from the
+  grid against the direct k_y integral): at 2 m, 2.4 % at 5 Hz, 1.3 % at 10 Hz, 2e-3 at 20 Hz,
+  below 1e-5 above 80 Hz; at 8 m, 13 % at 5 Hz and 5 % at 10 Hz.
+  The combination's sum runs on wavenumbers at most Δk apart (its FFT period is at least L/v,
+  rounded up to a fast length) and interpolates M̃ linearly between the grid's nodes.
 * Extent: :math:`k \le k_{cut}(f) = 1.5\,\omega / C_{s,min} + 12 / c`, with c the clearance of
   the nearest receiver from the footprint (outside it, or below it):
   beyond the slowest shear wave the field is evanescent and decays as :math:`e^{-k c}`, so 12/c

@@ -1,4 +1,5 @@
-"""The skyline factor, solve and products against dense linear algebra on the track matrix."""
+"""The skyline factor and solve against dense linear algebra on the track matrix (the product
+of the time loop is tested in test_track_symmetric.py)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import numpy as np
 from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
 
 
-def test_skyline_solve_and_products_match_dense():
+def test_skyline_solve_matches_dense():
     track = OneRailTrack.from_track(None)
     foundation = Foundation(mass=400.0, stiffness=3e8, damping=1e6, coupling_stiffness=5e7,
                             coupling_damping=1e5)
@@ -21,10 +22,3 @@ def test_skyline_solve_and_products_match_dense():
                   model.start, b, x)
     # the matrix is well conditioned (~1e7): a backward-stable solve is good to ~1e-9
     np.testing.assert_allclose(x, np.linalg.solve(dense, b), rtol=1e-9, atol=0)
-    z = rng.standard_normal(model.n_dof)
-    y = np.zeros_like(b)
-    skyline.multiply_add_pair(model.skyline(model.mass), model.skyline(model.damping),
-                              model.top, model.start, b, z, y)
-    expected = model.mass @ b + model.damping @ z
-    # a sum of a few products: round-off on the scale of the largest term
-    np.testing.assert_allclose(y, expected, rtol=0, atol=1e-12 * np.abs(expected).max())

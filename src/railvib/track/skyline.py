@@ -1,4 +1,4 @@
-r"""Symmetric matrices in skyline (column envelope) storage: factor, solve, multiply; compiled.
+r"""Symmetric matrices in skyline (column envelope) storage: factor and solve; compiled.
 
 The time-domain track matrices are symmetric and sparse with a short envelope: rail nodes couple
 only to their neighbours, and only the foundation masses reach one sleeper bay back. Column
@@ -86,58 +86,29 @@ def factor(values, top, start):
 
 
 @njit(cache=True)
-def solve(u, top, start, b, x):
-    """Write the solution of U^T U x = b into `x` (shape (n,)), `u` from :func:`factor`; `b`
-    is left unchanged."""
-    n = top.size
-    for j in range(n):                                     # U^T y = b, y kept in x
+def forward_substitution(u, top, start, b, x):
+    """Write y = U^{-T} b into `x` for the factor `u` of :func:`factor` (shapes (n,))."""
+    for j in range(top.size):
         tj = top[j]
         base = start[j] - tj
         s = b[j]
         for k in range(tj, j):
             s -= u[base + k] * x[k]
         x[j] = s * u[base + j]
-    for j in range(n - 1, -1, -1):                         # U x = y
+
+
+@njit(cache=True)
+def solve(u, top, start, b, x):
+    """Write the solution of U^T U x = b into `x` (shape (n,)), `u` from :func:`factor`; `b`
+    is left unchanged."""
+    forward_substitution(u, top, start, b, x)              # U^T y = b, y kept in x
+    for j in range(top.size - 1, -1, -1):                  # U x = y
         tj = top[j]
         base = start[j] - tj
         xj = x[j] * u[base + j]
         x[j] = xj
         for k in range(tj, j):
             x[k] -= u[base + k] * xj
-
-
-@njit(cache=True)
-def multiply_add(values, top, start, x, y):
-    """y += A x for the symmetric skyline matrix `values` (shapes (n,))."""
-    n = top.size
-    for j in range(n):
-        tj = top[j]
-        xj = x[j]
-        base = start[j] - tj
-        s = values[base + j] * xj
-        for i in range(tj, j):
-            a = values[base + i]
-            y[i] += a * xj
-            s += a * x[i]
-        y[j] += s
-
-
-@njit(cache=True)
-def multiply_add_pair(a_values, b_values, top, start, x, z, y):
-    """y += A x + B z for two symmetric skyline matrices of the same layout (one pass)."""
-    n = top.size
-    for j in range(n):
-        tj = top[j]
-        xj = x[j]
-        zj = z[j]
-        base = start[j] - tj
-        s = a_values[base + j] * xj + b_values[base + j] * zj
-        for i in range(tj, j):
-            a = a_values[base + i]
-            b = b_values[base + i]
-            y[i] += a * xj + b * zj
-            s += a * x[i] + b * z[i]
-        y[j] += s
 
 
 def column_pairs(top: np.ndarray) -> np.ndarray:

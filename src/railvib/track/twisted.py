@@ -83,7 +83,7 @@ def _forward(values, top, start, columns: np.ndarray) -> np.ndarray:
     out = np.empty_like(columns)
     x = np.empty(columns.shape[0])
     for c in range(columns.shape[1]):
-        forward_substitution(values, top, start, np.ascontiguousarray(columns[:, c]), x)
+        skyline.forward_substitution(values, top, start, np.ascontiguousarray(columns[:, c]), x)
         out[:, c] = x
     return out
 
@@ -129,18 +129,6 @@ def twisted_factor(matrix) -> TwistedFactor:
                          border_left=np.ascontiguousarray(B_L[left_row:]), left_row=left_row,
                          border_right=np.ascontiguousarray(B_R[right_row:]),
                          right_row=right_row, separator=np.ascontiguousarray(U_S))
-
-
-@njit(cache=True)
-def forward_substitution(u, top, start, b, x):
-    """Write y = U^{-T} b into `x` for the skyline factor `u` (of :func:`skyline.factor`)."""
-    for j in range(top.size):
-        tj = top[j]
-        base = start[j] - tj
-        s = b[j]
-        for k in range(tj, j):
-            s -= u[base + k] * x[k]
-        x[j] = s * u[base + j]
 
 
 @njit(cache=True)

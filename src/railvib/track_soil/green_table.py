@@ -154,21 +154,3 @@ def table_value(coefficients, end_value, kappa_nodes, step, n_uniform, i_table, 
     """H(κ) of table `i_table` at frequency `i_freq` (cubic spline, constant beyond)."""
     i = table_interval(kappa_nodes, step, n_uniform, kappa)
     return spline_value(coefficients, end_value, kappa_nodes, i_table, i_freq, i, kappa)
-
-
-@nb.njit(cache=True, parallel=True)
-def green_on_grid(coefficients, end_value, kappa_nodes, step, n_uniform, reference, i_table,
-                  freq_index, ky, kx_nodes, out):
-    """G(k_r) = H(k_r/k_0)/k_r of table `i_table` at k_r = hypot(kx_nodes[f, n], ky[q, p]),
-    f = freq_index[q]: ``out[q, p, n]`` [m³/N]; ky has shape (n_freq_chunk, n_pair)."""
-    n_q, n_p = ky.shape
-    n_node = kx_nodes.shape[1]
-    for qp in nb.prange(n_q * n_p):
-        q = qp // n_p
-        p = qp % n_p
-        f = freq_index[q]
-        k0 = reference[f]
-        for n in range(n_node):
-            k_r = math.hypot(kx_nodes[f, n], ky[q, p])
-            out[q, p, n] = table_value(coefficients, end_value, kappa_nodes, step, n_uniform,
-                                       i_table, f, k_r / k0) / k_r

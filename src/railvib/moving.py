@@ -18,7 +18,8 @@ The grid
   The combination's sum runs on wavenumbers at most Δk apart (its FFT period is at least L/v,
   rounded up to a fast length) and interpolates M̃ linearly between the grid's nodes.
 * Extent: :math:`k \le k_{cut}(f) = 1.5\,\omega / C_{s,min} + 12 / c`, with c the clearance of
-  the nearest receiver from the footprint (outside it, or below it):
+  the nearest receiver from the footprint
+  (:func:`railvib.track_soil.mobility.receiver_clearance`):
   beyond the slowest shear wave the field is evanescent and decays as :math:`e^{-k c}`, so 12/c
   leaves a factor below 1e-5. Above :math:`k_{cut}` M̃ is zero. The frequencies are split into a
   few bands, each computed up to the cut of its highest frequency.
@@ -67,12 +68,12 @@ def wavenumber_mobilities(scenario, models, frequency) -> xr.Dataset:
     attribute ``moving_period_length`` [m].
     """
     from railvib.track_soil import transfer_mobility_wavenumber
+    from railvib.track_soil.mobility import receiver_clearance
 
     frequency = np.asarray(frequency, dtype=float)
-    receivers = np.array([[r.x, r.z] for r in scenario.receivers])
-    half_width = 0.5 * models.track.footprint_width
-    # distance outside the footprint, or depth below it (the schema keeps it >= 0.1 m)
-    clearance = float(np.max([np.abs(receivers[:, 0]) - half_width, receivers[:, 1]], axis=0).min())
+    points = np.array([[r.x, r.y, r.z] for r in scenario.receivers])
+    receivers = points[:, [0, 2]]  # (x, z): the grid is along y
+    clearance = float(receiver_clearance(points, 0.5 * models.track.footprint_width).min())
     slowest = min(layer.shear_wave_velocity for layer in models.soil.layers)
     period = scenario.analysis.moving_period_length
     step = 2.0 * np.pi / period
@@ -80,13 +81,11 @@ def wavenumber_mobilities(scenario, models, frequency) -> xr.Dataset:
     n_k = math.floor(cut.max() / step) + 1
     wavenumber = step * np.arange(n_k)
     table = np.zeros((len(receivers), 3, n_k, frequency.size), dtype=complex)
-    attrs = {}
     for band in np.array_split(np.arange(frequency.size), min(MOBILITY_BANDS, frequency.size)):
         n_band = math.floor(cut[band].max() / step) + 1
         part = transfer_mobility_wavenumber(models.track, models.soil, frequency[band], receivers,
                                             wavenumber[:n_band])
         table[:, :, :n_band, band] = part["mobility_wavenumber"].values
-        attrs = {k: v for k, v in part.attrs.items() if isinstance(v, str | int | float)}
     return xr.Dataset(
         {"mobility_wavenumber": (("receiver", "component", "wavenumber", "frequency"), table,
                                  {"units": "m2/(N s)", "long_name": "transfer mobility in the "
@@ -94,7 +93,8 @@ def wavenumber_mobilities(scenario, models, frequency) -> xr.Dataset:
         coords={"wavenumber": ("wavenumber", wavenumber,
                                {"units": "rad/m", "long_name": "wavenumber along the track"}),
                 "frequency": ("frequency", frequency, {"units": "Hz", "long_name": "frequency"})},
-        attrs={**attrs, "moving_period_length": float(period), "wavenumber_step": step})
+        attrs={"accuracy_note": part.attrs["accuracy_note"],
+               "moving_period_length": float(period), "wavenumber_step": step})
 
 
 def moving_source_velocity(scenario, forces: xr.Dataset, resampled_forces, output_step: float,

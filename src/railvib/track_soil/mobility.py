@@ -95,7 +95,7 @@ def _check_receivers(receivers, half_width) -> np.ndarray:
     if np.any(r[:, 2] < 0):
         raise InputError("receivers z", float(r[r[:, 2] < 0, 2][0]), ">= 0 (depth, z down)",
                          unit="m")
-    small = _clearance(r, half_width) < MIN_CLEARANCE
+    small = receiver_clearance(r, half_width) < MIN_CLEARANCE
     if np.any(small):
         raise InputError("receivers x", float(r[small, 0][0]),
                          f"must be at least {MIN_CLEARANCE:g} m outside the footprint |x| <= "
@@ -103,7 +103,10 @@ def _check_receivers(receivers, half_width) -> np.ndarray:
     return r
 
 
-def _clearance(r, half_width):
+def receiver_clearance(r, half_width) -> np.ndarray:
+    """Distance [m] of each receiver (rows of x, y, z) outside the footprint |x| <= half_width
+    [m] at the surface, or its depth below it: the length over which the evanescent field
+    decays, shape (n_receiver,)."""
     return np.maximum(np.abs(r[:, 0]) - half_width, r[:, 2])
 
 
@@ -160,7 +163,7 @@ def coupled_integrand(track, soil, frequency, receivers, load, n_e):
     rgrid = None
     if receivers.size:
         rgrid = receiver_grid(k0, receivers[:, 0], half_width=half_width, n_element=n_e,
-                              clearance=float(_clearance(receivers, half_width).min()),
+                              clearance=float(receiver_clearance(receivers, half_width).min()),
                               damping=beta)
     edges, tail = initial_edges(track, frequency, reference_wavenumber=k0, damping=beta)
     integrand = CoupledIntegrand(track, frequency, load=load, table=table, grid=grid,

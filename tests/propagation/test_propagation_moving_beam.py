@@ -5,7 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from winkler_closed_form import BEAM, moving_harmonic_response, point_receptance, receptance_wavenumber
+from winkler_closed_form import (
+    BEAM,
+    beam_mobility_table,
+    moving_harmonic_response,
+    moving_harmonic_velocity,
+    point_receptance,
+    receptance_wavenumber,
+)
 
 from railvib.errors import InputError
 from railvib.propagation import (
@@ -17,14 +24,6 @@ from railvib.propagation import (
 
 EI = BEAM["bending_stiffness"]
 BETA = (BEAM["foundation_stiffness"] / (4 * EI)) ** 0.25  # [1/m]
-
-
-def beam_mobility_table(k_max, k_step, f_max, f_step):
-    """M̃ = iω H̃(k, ω) of the beam on a (k, f) grid, shape (1, 1, n_k, n_f) [m²/(N s)]."""
-    k = np.arange(-k_max, k_max + k_step / 2, k_step)
-    f = np.linspace(0.0, f_max, round(f_max / f_step) + 1)
-    mobility = 2j * np.pi * f[None, :] * receptance_wavenumber(k[:, None], f[None, :], **BEAM)
-    return k, f, mobility[None, None]
 
 
 def test_the_closed_form_helper_gives_the_static_deflection_of_hetenyi():
@@ -77,15 +76,10 @@ def test_a_moving_harmonic_load_gives_fryba_with_the_doppler_shift():
     velocity = out.dynamic[0, 0]
     assert velocity.size == n_time
 
-    def closed_form(doppler_speed):
-        total = np.zeros(n_time)
-        for image in range(-4, 5):
-            offset = y_receiver - y_start - speed * time + image * period
-            value, slope = moving_harmonic_response(offset, speed=doppler_speed,
-                                                    load_omega=load_omega, **BEAM)
-            total += (amplitude * np.exp(1j * load_omega * time)
-                      * (1j * load_omega * value - speed * slope)).real
-        return total
+    def closed_form(doppler_speed):  # with the images of the periodic problem at ±p L
+        return moving_harmonic_velocity(time, amplitude=amplitude, load_omega=load_omega,
+                                        speed=speed, doppler_speed=doppler_speed,
+                                        y_start=y_start, y_receiver=y_receiver, period=period)
 
     expected = closed_form(speed)
     peak = np.max(np.abs(expected))

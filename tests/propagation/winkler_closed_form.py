@@ -21,7 +21,11 @@ from __future__ import annotations
 import numpy as np
 
 # one implementation of the closed forms, shared with the validation report
-from railvib.validation.checks.references_propagation import BEAM
+from railvib.validation.checks.references_propagation import (
+    BEAM,
+    beam_mobility_table,
+    moving_harmonic_velocity,
+)
 from railvib.validation.checks.references_propagation import (
     beam_receptance_wavenumber as receptance_wavenumber,
 )
@@ -29,7 +33,8 @@ from railvib.validation.checks.references_propagation import (
     fryba_moving_response as moving_harmonic_response,
 )
 
-__all__ = ["BEAM", "moving_harmonic_response", "point_receptance", "receptance_wavenumber"]
+__all__ = ["BEAM", "beam_mobility_table", "moving_harmonic_response", "moving_harmonic_velocity",
+           "point_receptance", "receptance_wavenumber"]
 
 
 def point_receptance(offset, frequency, **beam):

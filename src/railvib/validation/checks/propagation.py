@@ -73,21 +73,13 @@ def fixed_source_impulse() -> CheckResult:
         "the start of the record and the band-limited onset before the 50 ms delay.")
 
 
-def _beam_table(k_max, k_step, f_max, f_step):
-    k = np.arange(-k_max, k_max + k_step / 2, k_step)
-    f = np.linspace(0.0, f_max, round(f_max / f_step) + 1)
-    mobility = 2j * np.pi * f[None, :] * ref.beam_receptance_wavenumber(k[:, None], f[None, :],
-                                                                        **ref.BEAM)
-    return k, f, mobility[None, None]
-
-
 @check("propagation.moving_load_winkler_beam")
 def moving_load_winkler_beam() -> CheckResult:
     """Constant and harmonic loads moving on a Winkler beam against Frýba's closed forms."""
     EI = ref.BEAM["bending_stiffness"]
     # constant load 100 kN at 30 m/s: the quasi-static part
     speed, dt, n_time, k_max, load = 30.0, 2e-3, 1000, 40.0, 1e5
-    k, f, mobility = _beam_table(k_max, 0.04, 200.0, 1.0)
+    k, f, mobility = ref.beam_mobility_table(k_max, 0.04, 200.0, 1.0)
     y_start = -speed * n_time * dt / 2
     out = receiver_velocity_moving(np.zeros((1, n_time)), dt, mobility, k, f, speed=speed,
                                    wheel_position=[y_start], receiver_position=[0.0],
@@ -112,7 +104,7 @@ def moving_load_winkler_beam() -> CheckResult:
     # harmonic load 10 kN at 230 Hz (above the cut-on, waves propagate) moving at 30 m/s
     speed, dt, n_time, k_max, amplitude = 30.0, 1e-3, 2000, 30.0, 1e4
     load_omega = 2 * np.pi * 230.0
-    k, f, mobility = _beam_table(k_max, 0.02, 420.0, 1.0)
+    k, f, mobility = ref.beam_mobility_table(k_max, 0.02, 420.0, 1.0)
     time = dt * np.arange(n_time)
     y_start, y_receiver, period = -30.0, 5.0, speed * n_time * dt
     out = receiver_velocity_moving(amplitude * np.cos(load_omega * time)[None, :], dt, mobility,
@@ -122,14 +114,10 @@ def moving_load_winkler_beam() -> CheckResult:
     velocity = out.dynamic[0, 0]
 
     def closed_form(doppler_speed):
-        total = np.zeros(n_time)
-        for image in range(-4, 5):                           # the periodic images at ±p L
-            offset = y_receiver - y_start - speed * time + image * period
-            value, slope = ref.fryba_moving_response(offset, speed=doppler_speed,
-                                                     load_omega=load_omega, **ref.BEAM)
-            total += (amplitude * np.exp(1j * load_omega * time)
-                      * (1j * load_omega * value - speed * slope)).real
-        return total
+        return ref.moving_harmonic_velocity(time, amplitude=amplitude, load_omega=load_omega,
+                                            speed=speed, doppler_speed=doppler_speed,
+                                            y_start=y_start, y_receiver=y_receiver,
+                                            period=period)
 
     expected = closed_form(speed)
     peak = np.abs(expected).max()

@@ -114,3 +114,30 @@ def fryba_moving_response(offset, *, speed, load_omega, bending_stiffness, mass_
     slope = np.where(ahead, -1j * np.sum(-1j * roots * terms * below, axis=-1),
                      1j * np.sum(-1j * roots * terms * above, axis=-1))
     return value, slope
+
+
+def beam_mobility_table(k_max, k_step, f_max, f_step):
+    """M̃ = iω H̃(k, ω) of the :data:`BEAM` on a (k, f) grid from −k_max to k_max [rad/m] and
+    0 to f_max [Hz]: ``(k, f, mobility)``, mobility of shape (1, 1, n_k, n_f) [m²/(N s)]."""
+    k = np.arange(-k_max, k_max + k_step / 2, k_step)
+    f = np.linspace(0.0, f_max, round(f_max / f_step) + 1)
+    mobility = 2j * np.pi * f[None, :] * beam_receptance_wavenumber(k[:, None], f[None, :],
+                                                                    **BEAM)
+    return k, f, mobility[None, None]
+
+
+def moving_harmonic_velocity(time, *, amplitude, load_omega, speed, doppler_speed, y_start,
+                             y_receiver, period, n_image=4):
+    """Velocity [m/s] at `y_receiver` of the :data:`BEAM` under F_0 cos Ωt moving at `speed`
+    from `y_start`, in the problem made periodic along the track (period L): Frýba's steady
+    state, dw/dt = Re[F_0 e^{iΩt} (iΩ I(s) − v I'(s))], summed over the images at ±p L,
+    p ≤ `n_image`. `doppler_speed` is the speed in the quartic P (−v gives the opposite
+    Doppler shift, for contrast)."""
+    total = np.zeros(np.shape(time))
+    for image in range(-n_image, n_image + 1):
+        offset = y_receiver - y_start - speed * time + image * period
+        value, slope = fryba_moving_response(offset, speed=doppler_speed, load_omega=load_omega,
+                                             **BEAM)
+        total += (amplitude * np.exp(1j * load_omega * time)
+                  * (1j * load_omega * value - speed * slope)).real
+    return total

@@ -16,6 +16,7 @@ Every file is written atomically (:mod:`railvib.io.atomic`).
 
 from __future__ import annotations
 
+import dataclasses
 import datetime
 import html
 import io
@@ -64,7 +65,7 @@ def run_validation(prefixes: Sequence[str] | None = None, *,
             result = CHECKS[key]()
         except Exception as error:  # any failure must become a visible entry
             result = failed_result(key, error)
-        result = CheckResult(**{**result.__dict__, "wall_s": time.perf_counter() - start})
+        result = dataclasses.replace(result, wall_s=time.perf_counter() - start)
         results.append(result)
         if on_result is not None:
             on_result(result)

@@ -134,8 +134,8 @@ def fixed_vs_moving_source() -> CheckResult:
     time = results["time"].values
     all_fixed = np.abs(z["velocity_fixed_source"]).max(axis=-1)
     all_moving = np.abs(z["velocity_dynamic"]).max(axis=-1)
-    window = (time > time[np.argmax(np.abs(z["velocity_fixed_source"][0]))] - 0.15) & \
-        (time < time[np.argmax(np.abs(z["velocity_fixed_source"][0]))] + 0.15)
+    peak_time = time[np.argmax(np.abs(z["velocity_fixed_source"][0]))]
+    window = np.abs(time - peak_time) < 0.15
     side_by_side = ", ".join(
         f"{r['name']}: {f:.2f} (fixed) and {m:.2f} mm/s (moving)"
         for r, f, m in zip(MOVING_RECEIVERS, all_fixed, all_moving, strict=True))

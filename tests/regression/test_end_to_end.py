@@ -33,12 +33,16 @@ def test_every_output_is_written(default_run):
     output, stdout = default_run
     for name in ("results.nc", "summary.csv", "report.html"):
         assert (output / name).stat().st_size > 0, name
-    for figure in ("time_histories", "band_spectra", "velocity", "contact_force", "mobility",
-                   "band_level", "defects"):
+    figures = ("time_histories", "band_spectra", "contact_force", "mobility", "track_receptance",
+               "defects")
+    for figure in figures:
         assert (output / "figures" / f"{figure}.png").stat().st_size > 5000, figure
+    # the paper figures replace the generic ones of the same variables
+    for replaced in ("velocity", "band_level", "band_level_max_running", "dynamic_force"):
+        assert not (output / "figures" / f"{replaced}.png").exists(), replaced
     assert "PPV z [mm/s]" in stdout
     page = (output / "report.html").read_text()
-    assert page.count("data:image/png;base64,") >= 9 and "Indicators" in page
+    assert page.count("data:image/png;base64,") == len(figures) and "Indicators" in page
     assert "as Fig. 6 of the method paper" in page
     rows = read_summary_csv(output / "summary.csv")
     assert {row["receiver"] for row in rows} == {"2 m", "4 m", "8 m", "16 m", "32 m"}

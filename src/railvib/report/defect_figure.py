@@ -7,6 +7,7 @@ import xarray as xr
 
 from railvib.errors import RailvibError
 from railvib.io import scenario_of
+from railvib.report.layout import column_figure
 
 __all__ = ["defect_figure"]
 
@@ -33,11 +34,6 @@ def defects_of(dataset: xr.Dataset) -> list:
 def defect_figure(dataset: xr.Dataset):
     """One panel per defect, or None when the results hold no scenario defect. The wheel radius
     is the leading wheel's (variable ``wheel_radius`` of the results)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     defects = defects_of(dataset)
     if not defects:
         return None
@@ -48,8 +44,8 @@ def defect_figure(dataset: xr.Dataset):
 
         vehicle = scenario_from_dict(scenario_of(dataset)).vehicle.to_model()
         radius = float(np.asarray(vehicle.wheel_radius).ravel()[0])
-    fig, axes = plt.subplots(len(defects), 1, figsize=(7.0, 0.8 + 2.2 * len(defects)),
-                             layout="constrained", squeeze=False)
+    fig, axes = column_figure(len(defects), width=7.0, panel_height=1.8, sharex=False,
+                              gap=0.65)
     for ax, defect in zip(axes[:, 0], defects, strict=True):
         defect.draw(ax, wheel_radius=radius)
     return fig

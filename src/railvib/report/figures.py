@@ -2,8 +2,11 @@
 
 Each data variable that runs over ``time`` or ``frequency`` gets one figure: one line per
 receiver (or per entry of its other dimensions, at most :data:`MAX_LINES`); complex variables are
-drawn as magnitudes. The physics issues add the figures of the method paper (time histories as
-its Fig. 6, one-third-octave spectra as its Fig. 7) beside these.
+drawn as magnitudes; a component that is zero everywhere (the along-track motion of receivers
+on the x axis, by symmetry) is named in the title instead of drawn. The figures have fixed
+margins (:mod:`railvib.report.layout`) and log axes of two decades or more no minor ticks, which
+halves the cost of the report. The physics issues add the figures of the method paper (time
+histories as its Fig. 6, one-third-octave spectra as its Fig. 7) beside these.
 """
 
 from __future__ import annotations
@@ -13,6 +16,8 @@ import itertools
 
 import numpy as np
 import xarray as xr
+
+from railvib.report.layout import column_figure
 
 MAX_LINES = 12
 AXES = ("time", "force_time", "frequency", "band")
@@ -26,22 +31,30 @@ def plottable(dataset: xr.Dataset) -> list[str]:
 
 def figure_of(variable: xr.DataArray):
     """A matplotlib figure of `variable` against its time or frequency axis."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     axis = next(a for a in AXES if a in variable.dims)
     panels = [variable.isel(component=i) for i in range(variable.sizes["component"])] \
         if "component" in variable.dims else [variable]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(7.0, 2.0 + 1.6 * len(panels)),
-                             layout="constrained", sharex=True, squeeze=False)
+    drawn = [panel for panel in panels if not _blank(panel)] or panels[:1]
+    blank = [str(panel["component"].values) for panel in panels
+             if "component" in panel.coords and not any(panel is d for d in drawn)]
+    panels = drawn
+    fig, axes = column_figure(len(panels), width=7.0, panel_height=1.6 if len(panels) > 1
+                              else 2.6, gap=0.2)
     for ax, panel in zip(axes[:, 0], panels, strict=True):
         _draw(ax, panel, axis)
-    axes[0, 0].set_title(variable.attrs.get("long_name", str(variable.name)), fontsize="medium")
+    title = variable.attrs.get("long_name", str(variable.name))
+    if blank:
+        title += f" ({', '.join(blank)}: zero everywhere, not drawn)"
+    axes[0, 0].set_title(title, fontsize="medium")
     x = variable[axis]
     axes[-1, 0].set_xlabel(f"{x.attrs.get('long_name', axis)} [{x.attrs.get('units', '')}]")
     return fig
+
+
+def _blank(panel: xr.DataArray) -> bool:
+    """True when a panel would be empty: every value zero or not finite (a level of -inf dB)."""
+    values = np.abs(panel.values)
+    return not np.any(np.isfinite(values) & (values > 0))
 
 
 def _draw(ax, variable: xr.DataArray, axis: str) -> None:
@@ -68,7 +81,20 @@ def _draw(ax, variable: xr.DataArray, axis: str) -> None:
         ax.set_yscale("log")
     if others:
         ax.legend(fontsize="x-small", ncols=3, loc="upper right")
+    _thin_log_ticks(ax)
     ax.grid(True, alpha=0.3)
+
+
+def _thin_log_ticks(ax) -> None:
+    """Drop the minor ticks of a log axis spanning two decades or more: they cost more to draw
+    than the curves, and the decades carry the labels (a narrower axis keeps its labelled
+    minor ticks)."""
+    from matplotlib.ticker import NullLocator
+
+    for axis, scale, limits in ((ax.xaxis, ax.get_xscale(), ax.get_xlim()),
+                                (ax.yaxis, ax.get_yscale(), ax.get_ylim())):
+        if scale == "log" and min(limits) > 0 and np.log10(max(limits) / min(limits)) >= 2:
+            axis.set_minor_locator(NullLocator())
 
 
 def png_bytes(fig) -> bytes:

@@ -49,7 +49,12 @@ def build_report(dataset: xr.Dataset, directory: str | Path, *, figures: bool = 
     parts.append("<h2>Variables</h2>" + _variable_table(dataset))
     if figures:
         parts.append("<h2>Figures</h2>")
-        named = [(name, lambda n=name: figure_of(dataset[n])) for name in plottable(dataset)]
+        names = plottable(dataset)
+        if "contact_force" in names and "dynamic_force" in names:
+            names.remove("dynamic_force")       # the same curves less the static wheel load
+        if paper_figures.has_indicators(dataset):
+            names = [name for name in names if name not in paper_figures.SHOWN]
+        named = [(name, lambda n=name: figure_of(dataset[n])) for name in names]
         if paper_figures.has_indicators(dataset):
             named = [("time_histories", lambda: paper_figures.time_histories(dataset)),
                      ("band_spectra", lambda: paper_figures.band_spectra(dataset)), *named]

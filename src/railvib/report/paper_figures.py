@@ -1,11 +1,20 @@
 """The figures of the method paper, drawn from a results dataset: vertical velocity time
-histories per receiver with PPV and MTVV (its Fig. 6) and one-third-octave spectra (its Fig. 7).
+histories per receiver with PPV and MTVV (its Fig. 6) and one-third-octave spectra (its Fig. 7,
+with the largest running RMS of each band beside the RMS over the passage).
+
+The report draws these in place of the generic figures of ``velocity``, ``band_level`` and
+``band_level_max_running`` (:data:`SHOWN`), whose vertical components they show.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import xarray as xr
+
+from railvib.report.layout import column_figure
+
+SHOWN = ("velocity", "band_level", "band_level_max_running")
+"""Variables whose generic figure the paper figures replace in the report."""
 
 
 def has_indicators(results: xr.Dataset) -> bool:
@@ -14,15 +23,9 @@ def has_indicators(results: xr.Dataset) -> bool:
 
 def time_histories(results: xr.Dataset, *, component: str = "z"):
     """One panel per receiver: velocity [mm/s] against time, PPV and MTVV in the panel title."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     velocity = results["velocity"].sel(component=component)
     receivers = velocity["receiver"].values
-    fig, axes = plt.subplots(len(receivers), 1, figsize=(7.0, 1.2 + 1.5 * len(receivers)),
-                             sharex=True, layout="constrained", squeeze=False)
+    fig, axes = column_figure(len(receivers), width=7.0, panel_height=1.2, top=0.3, gap=0.35)
     time = velocity["time"].values
     for ax, receiver in zip(axes[:, 0], receivers, strict=True):
         trace = 1e3 * velocity.sel(receiver=receiver).values
@@ -38,25 +41,33 @@ def time_histories(results: xr.Dataset, *, component: str = "z"):
 
 
 def band_spectra(results: xr.Dataset, *, component: str = "z"):
-    """One-third-octave band velocity levels [dB re 1e-9 m/s], one line per receiver."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    """One-third-octave band velocity levels [dB re 1e-9 m/s], one line per receiver: the RMS
+    over the passage (solid) and, where the results have it (``band_level_max_running``), the
+    largest 1 s running RMS of each band (dashed, same colour)."""
     levels = results["band_level"].sel(component=component)
-    fig, ax = plt.subplots(figsize=(7.0, 3.8), layout="constrained")
+    fig, axes = column_figure(1, width=7.0, panel_height=2.9)
+    ax = axes[0, 0]
     centres = levels["band"].values
+    running = (results["band_level_max_running"].sel(component=component)
+               if "band_level_max_running" in results else None)
     for receiver in levels["receiver"].values:
-        ax.semilogx(centres, levels.sel(receiver=receiver).values, marker="o", markersize=3,
-                    linewidth=1.0, label=str(receiver))
+        (line,) = ax.semilogx(centres, levels.sel(receiver=receiver).values, marker="o",
+                              markersize=3, linewidth=1.0, label=str(receiver))
+        if running is not None:
+            ax.semilogx(running["band"].values, running.sel(receiver=receiver).values,
+                        linestyle="--", linewidth=0.8, color=line.get_color())
     labels = levels["band_label"].values if "band_label" in levels.coords else centres
     ax.set_xticks(centres[::2], labels[::2], fontsize="x-small")
     ax.minorticks_off()
     ax.set_xlabel("one-third-octave band [Hz]")
     ax.set_ylabel(f"L_v,{component} [dB re 1e-9 m/s]")
-    ax.set_title("one-third-octave band spectra (RMS over the passage)", fontsize="medium")
-    finite = levels.values[np.isfinite(levels.values)]
+    title = "one-third-octave band spectra: RMS over the passage"
+    if running is not None:
+        title += " (solid), largest 1 s running RMS (dashed)"
+    ax.set_title(title, fontsize="small")
+    values = levels.values if running is None else np.concatenate(
+        [levels.values.ravel(), running.values.ravel()])
+    finite = values[np.isfinite(values)]
     if finite.size:
         ax.set_ylim(max(finite.min(), finite.max() - 80), finite.max() + 5)
     ax.grid(True, which="both", alpha=0.3)

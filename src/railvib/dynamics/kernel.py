@@ -114,7 +114,7 @@ _I1, _I2, _F, _I = types.int64[::1], types.int64[:, ::1], types.float64, types.i
 SIGNATURE = types.int64(
     MASS_AND_FORCE, WHEEL_CONTACT, _A1, _A1,
     _A1, _A1, _A1, _A2, _A2, _A1,
-    _A1, _I1, _I1, _I1, _A1, _I1, _I1, _I1, _I, _I, _A2, _I, _A2, _I, _A2,
+    _A1, _I1, _I1, _I1, _A1, _I1, _I1, _I1, _I, _I, _A2, _I, _A2, _I, _A2, _A1,
     _I1, _I1, _A1, _A1, _A1, _A1, _I2, _F, _F,
     _A1, _A1, _A1, _A2, _I1, _I1,
     _A1, _A2, _F, _F,
@@ -129,7 +129,7 @@ functions, numba caches the compiled loop on disk like any other."""
 def integrate(mass_and_force, wheel_contact, params, laws,
               q, qdot, qddot, effective_inverse, force_jacobian, reference,
               lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, n_left, n_separator,
-              border_left, left_row, border_right, right_row, separator,
+              border_left, left_row, border_right, right_row, separator, twisted_scale,
               column_start, row_index, mass_upper, damping_upper,
               mass_diagonal, damping_diagonal, element_dofs, element_length, y_track,
               u, udot, uddot, rail_window, window_start, rail_index,
@@ -205,7 +205,7 @@ def integrate(mass_and_force, wheel_contact, params, laws,
                           damping_diagonal, x, yv, p)
             solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, n_left,
                           n_separator, border_left, left_row, border_right, right_row,
-                          separator, p, unew)                 # the free response
+                          separator, twisted_scale, p, unew)  # the free response
             for i in range(n_w):
                 s = 0.0
                 for a in range(4):

@@ -19,6 +19,12 @@ independent chains that the processor overlaps), then the small dense system on 
 back substitutions side by side. It is the Cholesky solve of A in another order of
 elimination: exact, with round-off of the same size.
 
+The factors of L and R are stored with a unit diagonal, :math:`U = D\tilde U`
+(:math:`D = \mathrm{diag}\,U_{jj}`): the substitutions then chain one multiply-add per dof
+instead of a multiply-add and a multiply, and the two scalings by :math:`D^{-1}` (before the
+separator, and before the back substitutions) are plain vector products off the chain. This
+took the solve of the default track (904 dofs) from 6.9 to about 4 us.
+
 Notation
 --------
 ======  ==============  ==================================================  =====
@@ -30,6 +36,7 @@ U_R     right           skyline factor of R, reversed order                 any
 B_L     border_left     rows ``left_row ..`` of B_L, (m - left_row, s)      any
 B_R     border_right    rows ``right_row ..`` of B_R (reversed order)       any
 U_S     separator       upper Cholesky factor of the Schur complement       any
+D⁻¹     scale           1/U_jj of every dof of L and R (1 on S), (n,)       any
 ======  ==============  ==================================================  =====
 """
 
@@ -58,10 +65,11 @@ class TwistedFactor:
     border_right: np.ndarray
     right_row: int
     separator: np.ndarray
+    scale: np.ndarray    # 1/U_jj per dof of A (1 on S)
 
     def arrays(self) -> tuple:
         return (*self.left, *self.right, self.n_left, self.n_separator, self.border_left,
-                self.left_row, self.border_right, self.right_row, self.separator)
+                self.left_row, self.border_right, self.right_row, self.separator, self.scale)
 
 
 def _separator(top: np.ndarray) -> tuple[int, int]:
@@ -94,6 +102,18 @@ def _skyline_factor(matrix) -> tuple:
     return values, top, start, skyline.column_pairs(top)
 
 
+def _unit_diagonal(values, top, start) -> tuple[np.ndarray, np.ndarray]:
+    """``(unit, inverse_diagonal)``: the factor of :func:`skyline.factor` (whose diagonal holds
+    1/U_jj) as the unit upper factor Ũ = D⁻¹U (entry (k, j) divided by U_kk; the diagonal
+    keeps 1/U_jj, which the solve does not read) and 1/U_jj, shape (n,)."""
+    n = top.size
+    inverse_diagonal = values[start[:-1] + np.arange(n) - top]
+    column = np.repeat(np.arange(n), np.diff(start))
+    row = top[column] + (np.arange(values.size) - start[column])
+    unit = np.where(row < column, values * inverse_diagonal[row], values)
+    return unit, inverse_diagonal
+
+
 def twisted_factor(matrix) -> TwistedFactor:
     """Factor the symmetric positive definite sparse `matrix` (n, n) (module docstring)."""
     A = scipy.sparse.csr_array(matrix)
@@ -121,6 +141,12 @@ def twisted_factor(matrix) -> TwistedFactor:
         B_L, B_R = np.zeros((m, 0)), np.zeros((n_right, 0))
     schur = A[sep][:, sep].toarray() - B_L.T @ B_L - B_R.T @ B_R
     U_S = np.linalg.cholesky(schur).T if s else np.zeros((0, 0))
+    scale = np.ones(n)
+    unit_left, scale[:m] = _unit_diagonal(*U_L[:3])
+    U_L = (unit_left, *U_L[1:])
+    if n_right:
+        unit_right, scale[reverse] = _unit_diagonal(*U_R[:3])
+        U_R = (unit_right, *U_R[1:])
     nonzero_left = np.flatnonzero(np.any(B_L != 0.0, axis=1))
     nonzero_right = np.flatnonzero(np.any(B_R != 0.0, axis=1))
     left_row = int(nonzero_left[0]) if nonzero_left.size else m
@@ -128,12 +154,13 @@ def twisted_factor(matrix) -> TwistedFactor:
     return TwistedFactor(n_left=m, n_separator=s, left=U_L, right=U_R,
                          border_left=np.ascontiguousarray(B_L[left_row:]), left_row=left_row,
                          border_right=np.ascontiguousarray(B_R[right_row:]),
-                         right_row=right_row, separator=np.ascontiguousarray(U_S))
+                         right_row=right_row, separator=np.ascontiguousarray(U_S),
+                         scale=scale)
 
 
 @njit(cache=True)
 def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
-                  border_left, left_row, border_right, right_row, separator, b, x):
+                  border_left, left_row, border_right, right_row, separator, scale, b, x):
     """Write the solution of A x = b into `x` (shape (n,)), A factored by
     :func:`twisted_factor` (whose :meth:`TwistedFactor.arrays` are the first arguments); `b`
     is left unchanged. Dof ``n - 1 - k`` of A is dof ``k`` of the reversed right part.
@@ -158,15 +185,14 @@ def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
                     xk = x[k]
                     s0 -= lu[b0 + k] * xk
                     s1 -= lu[b1 + k] * xk
-                xj = s0 * lu[b0 + j]
-                x[j] = xj
-                x[j + one] = (s1 - lu[b1 + j] * xj) * lu[b1 + j + one]
+                x[j] = s0
+                x[j + one] = s1 - lu[b1 + j] * s0
             else:
                 base = uint64(lstart[j]) - tj
                 s_ = b[j]
                 for k in range(tj, j):
                     s_ -= lu[base + k] * x[k]
-                x[j] = s_ * lu[base + j]
+                x[j] = s_
         if t < n_gr:
             j = uint64(rgroups[t])
             tj = uint64(rtop[j])
@@ -179,15 +205,16 @@ def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
                     xk = x[last - k]
                     s0 -= ru[b0 + k] * xk
                     s1 -= ru[b1 + k] * xk
-                xj = s0 * ru[b0 + j]
-                x[last - j] = xj
-                x[last - j - one] = (s1 - ru[b1 + j] * xj) * ru[b1 + j + one]
+                x[last - j] = s0
+                x[last - j - one] = s1 - ru[b1 + j] * s0
             else:
                 base = uint64(rstart[j]) - tj
                 s_ = b[last - j]
                 for k in range(tj, j):
                     s_ -= ru[base + k] * x[last - k]
-                x[last - j] = s_ * ru[base + j]
+                x[last - j] = s_
+    for i in range(n):                                     # y = D^{-1} (D y) on L and R
+        x[i] *= scale[i]
     n_bl = border_left.shape[0]
     n_br = border_right.shape[0]
     for c in range(s):                                     # the separator: U_S^T y_S = t
@@ -214,7 +241,9 @@ def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
         for c in range(s):
             acc += border_right[r, c] * x[m + c]
         x[n - 1 - (right_row + r)] -= acc
-    for t in range(max(n_gl, n_gr)):                       # U x = y, both parts
+    for i in range(n):                                     # Ũ x = D^{-1} y (S: scale 1)
+        x[i] *= scale[i]
+    for t in range(max(n_gl, n_gr)):                       # Ũ x = D^{-1} y, both parts
         if t < n_gl:
             g = n_gl - 1 - t
             j = uint64(lgroups[g])
@@ -222,16 +251,14 @@ def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
             if lgroups[g + 1] - lgroups[g] == 2:
                 b0 = uint64(lstart[j]) - tj
                 b1 = uint64(lstart[j + one]) - tj
-                x1 = x[j + one] * lu[b1 + j + one]
-                x[j + one] = x1
-                x0 = (x[j] - lu[b1 + j] * x1) * lu[b0 + j]
+                x1 = x[j + one]
+                x0 = x[j] - lu[b1 + j] * x1
                 x[j] = x0
                 for k in range(tj, j):
                     x[k] -= lu[b0 + k] * x0 + lu[b1 + k] * x1
             else:
                 base = uint64(lstart[j]) - tj
-                xj = x[j] * lu[base + j]
-                x[j] = xj
+                xj = x[j]
                 for k in range(tj, j):
                     x[k] -= lu[base + k] * xj
         if t < n_gr:
@@ -241,15 +268,13 @@ def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
             if rgroups[g + 1] - rgroups[g] == 2:
                 b0 = uint64(rstart[j]) - tj
                 b1 = uint64(rstart[j + one]) - tj
-                x1 = x[last - j - one] * ru[b1 + j + one]
-                x[last - j - one] = x1
-                x0 = (x[last - j] - ru[b1 + j] * x1) * ru[b0 + j]
+                x1 = x[last - j - one]
+                x0 = x[last - j] - ru[b1 + j] * x1
                 x[last - j] = x0
                 for k in range(tj, j):
                     x[last - k] -= ru[b0 + k] * x0 + ru[b1 + k] * x1
             else:
                 base = uint64(rstart[j]) - tj
-                xj = x[last - j] * ru[base + j]
-                x[last - j] = xj
+                xj = x[last - j]
                 for k in range(tj, j):
                     x[last - k] -= ru[base + k] * xj

@@ -22,8 +22,11 @@ elimination: exact, with round-off of the same size.
 The factors of L and R are stored with a unit diagonal, :math:`U = D\tilde U`
 (:math:`D = \mathrm{diag}\,U_{jj}`): the substitutions then chain one multiply-add per dof
 instead of a multiply-add and a multiply, and the two scalings by :math:`D^{-1}` (before the
-separator, and before the back substitutions) are plain vector products off the chain. This
-took the solve of the default track (904 dofs) from 6.9 to about 4 us.
+separator, and before the back substitutions) are plain vector products off the chain: 7 %
+faster on a 744-dof track (5.8 to 5.4 us a solve; 6.9 to 6.5 us with the foundation coupling,
+whose long columns keep their dot products). The loop overhead of the short skyline columns
+(2 to 5 entries) is now most of the cost: a dense band with its entries in registers solved
+the uncoupled track in 3.5 us, but the coupling's columns of 12 entries rule a band out.
 
 Notation
 --------

@@ -28,12 +28,16 @@ F)`. The unknowns of each step, the vehicle accelerations and the contact forces
 .. math:: M_v(q)\ddot q - f = 0, \qquad F_i - K_{Hz}\langle\delta_i\rangle^{3/2} = 0,
           \qquad \delta_i = z^w_i(q) - z^0_i - z_i + r_i(y_i),
 
-by Newton's method with the exact Hertz slope and the vehicle's tangent matrix fixed at its
-static value, :math:`M_{eff} = M + \gamma\Delta t C + \beta\Delta t^2 K`; eliminating the
-accelerations leaves an ``n_wheel`` system per iteration:
+by Newton's method with the exact Hertz slope and the vehicle's tangent matrices fixed at their
+static values: :math:`M_{eff} = M + \gamma\Delta t C + \beta\Delta t^2 K`, and the contact
+jacobian :math:`W_0` at the start (a wheel's height moves with the vehicle's coordinates
+through cosines of its small rotations, so W changes by their square; the residuals use the
+exact contact positions, so only the convergence rate, not the solution, depends on it, and
+the Newton iterations per step are reported). Eliminating the accelerations leaves an ``n_wheel``
+system per iteration, whose product :math:`W_0 M_{eff}^{-1} B` is formed once:
 
-.. math:: [I + H'(G - \beta\Delta t^2 W M_{eff}^{-1} B)]\,\Delta F = -R_2
-          - H'\beta\Delta t^2 W M_{eff}^{-1} R_1,\qquad
+.. math:: [I + H'(G - \beta\Delta t^2 W_0 M_{eff}^{-1} B)]\,\Delta F = -R_2
+          - H'\beta\Delta t^2 W_0 M_{eff}^{-1} R_1,\qquad
           \Delta\ddot q = M_{eff}^{-1}(B\,\Delta F - R_1).
 
 Notation
@@ -49,7 +53,7 @@ z^0    reference        contact point height on the rigid level rail          m
 N      shape            consistent load vector of the contact point           -, m
 G      compliance       dynamic compliance of the rail at the contacts        m/N
 A⁻¹_r  rail_window      rows of A^{-1} at the rail dofs, in windows           m/N, 1/N
-W      jacobian         d z^w / d q                                           -
+W      jacobian         d z^w / d q (W_0: at the start)                       -
 B      force_jacobian   d f / d F                                             -
 H'     slope            dF/dδ of the Hertz law                                N/m
 =====  ===============  ====================================================  =========
@@ -175,7 +179,9 @@ def integrate(mass_and_force, wheel_contact, params, laws,
     vel = np.empty(n_w)
     W = np.empty((n_w, n_v))
     P = effective_inverse @ force_jacobian                  # (n_v, n_w)
-    WP = np.empty((n_w, n_w))
+    W0 = np.empty((n_w, n_v))
+    wheel_contact(q, qdot, params, pos, vel, W0)
+    WP = W0 @ P                                             # (n_w, n_w), fixed
     S = np.empty((n_w, n_w))
     rhs = np.empty(n_w)
     slope = np.empty(n_w)
@@ -254,15 +260,11 @@ def integrate(mass_and_force, wheel_contact, params, laws,
                     slope[i] = h_slope
                     s = 0.0
                     for k in range(n_v):
-                        s += W[i, k] * tmp[k]
+                        s += W0[i, k] * tmp[k]
                     rhs[i] = -(force[i] - h) - slope[i] * bdt2 * s
                 for i in range(n_w):
                     for j in range(n_w):
-                        s = 0.0
-                        for k in range(n_v):
-                            s += W[i, k] * P[k, j]
-                        WP[i, j] = s
-                        S[i, j] = slope[i] * (G[i, j] - bdt2 * s)
+                        S[i, j] = slope[i] * (G[i, j] - bdt2 * WP[i, j])
                     S[i, i] += 1.0
                 _solve_small(S, rhs, n_w)
                 change_f = 0.0

@@ -44,9 +44,11 @@ def _brute_force_rows(frequency, ky, n_element):
     return rows[0] + rows[1]
 
 
-@pytest.mark.parametrize(("frequency", "ky"), [(8.0, 0.0), (60.0, 0.9), (60.0, 4.0)])
-def test_flexibility_rows_match_a_brute_force_integral(frequency, ky):
-    n_element = 12
+@pytest.mark.parametrize(("frequency", "ky", "n_element"),
+                         [(8.0, 0.0, 12), (60.0, 0.9, 12), (60.0, 4.0, 12), (60.0, 0.9, 10)])
+def test_flexibility_rows_match_a_brute_force_integral(frequency, ky, n_element):
+    """n_element 10 is not a multiple of 4: the kernel's last elements take its remainder
+    loop."""
     grid, table = _setup(np.array([frequency]), n_element)
     rows = itf.flexibility_rows(table, grid, np.array([0]), np.array([[ky]]))[0, 0]
     reference = _brute_force_rows(frequency, ky, n_element)
@@ -70,6 +72,11 @@ def test_half_size_solves_equal_a_dense_solve_of_the_toeplitz_system():
         np.testing.assert_allclose(solution.traction_rocking[p], t_r, rtol=1e-10)
         assert solution.vertical[p] == pytest.approx(grid.width * t_v.sum(), rel=1e-10)
         assert solution.rocking[p] == pytest.approx(grid.width * (grid.centres @ t_r), rel=1e-10)
+    # the symmetric system alone (a symmetric load): the same vertical part, no rocking part
+    symmetric = itf.solve_interface(rows, grid, rocking=False)
+    np.testing.assert_array_equal(symmetric.vertical, solution.vertical)
+    np.testing.assert_array_equal(symmetric.traction_vertical, solution.traction_vertical)
+    assert np.all(np.isnan(symmetric.rocking)) and np.all(np.isnan(symmetric.traction_rocking))
 
 
 def test_footprint_stiffness_converges_with_the_mesh():

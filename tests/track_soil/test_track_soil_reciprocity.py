@@ -33,8 +33,11 @@ def _reciprocal(frequency, ky, receiver, centres, width):
     return (element * np.exp(1j * kx * x_b)) @ g.T * step / (2 * np.pi)
 
 
-@pytest.mark.parametrize(("frequency", "ky"), [(12.0, 0.3), (60.0, 1.1)])
-def test_radiated_field_is_reciprocal_to_a_load_at_the_receiver(frequency, ky):
+# n_element 12 and 10: six and five elements in each half, which the kernel's load transform
+# (four elements per pass) finishes with a partial pass
+@pytest.mark.parametrize(("frequency", "ky", "n_element"),
+                         [(12.0, 0.3, N_ELEMENT), (60.0, 1.1, N_ELEMENT), (60.0, 1.1, 10)])
+def test_radiated_field_is_reciprocal_to_a_load_at_the_receiver(frequency, ky, n_element):
     r"""The displacement at a buried receiver per unit traction on one interface element
     equals the work of that element's traction in the reciprocal problem, a unit load at the
     receiver.
@@ -71,15 +74,15 @@ def test_radiated_field_is_reciprocal_to_a_load_at_the_receiver(frequency, ky):
     axis (δ ≈ β k_R ≈ 0.05 rad/m here, h = 2e-3 rad/m: negligible).
     """
     integrand, *_ = mobility_module.coupled_integrand(TRAM, SOIL, np.array([frequency]),
-                                                      RECEIVERS, "both_rails", N_ELEMENT)
+                                                      RECEIVERS, "both_rails", n_element)
     # state 1 for each element: unit traction on element j (an asymmetric load, so both the
     # symmetric and the antisymmetric halves of the load transform are used)
-    tractions = np.eye(N_ELEMENT, dtype=complex)[None]                       # (1, n_e, n_e)
+    tractions = np.eye(n_element, dtype=complex)[None]                       # (1, n_e, n_e)
     direct = radiation.radiated_field(integrand.table, integrand.receiver_grid,
                                       integrand.receiver_tables, np.array([0]),
-                                      np.full((1, N_ELEMENT), ky), tractions)[0]  # (n_e, r, 3)
+                                      np.full((1, n_element), ky), tractions)[0]  # (n_e, r, 3)
     centres = integrand.receiver_grid.centres
-    width = 2 * 0.5 * TRAM.footprint_width / N_ELEMENT
+    width = 2 * 0.5 * TRAM.footprint_width / n_element
     for i, receiver in enumerate(RECEIVERS):
         reference = _reciprocal(frequency, ky, receiver, centres, width)
         scale = np.abs(reference).max(axis=0)                                  # per component

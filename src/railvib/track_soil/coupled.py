@@ -15,7 +15,9 @@ quantity is even in k_y, except the y component of the displacement, which is od
           u_y(y) = \frac{-i}{\pi}\int_0^\infty \tilde u_y(k_y)\sin(k_y y)\, dk_y .
 
 Load cases: "both_rails" is a unit force on each rail (the symmetric load); "one_rail" a unit
-force on the rail at x = +w/2 (half the symmetric plus half the antisymmetric load).
+force on the rail at x = +w/2 (half the symmetric plus half the antisymmetric load). The
+symmetric load needs only the symmetric half of the interface system (its rocking stiffness
+and antisymmetric responses are left NaN, unused); "one_rail" solves both.
 
 Notation
 --------
@@ -28,6 +30,7 @@ y_r    -             receiver coordinate along the track            m
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
@@ -122,9 +125,14 @@ class CoupledIntegrand:
         n_q, n_p = ky.shape
         omega = self.omega[freqs][:, None]
         rows = itf.flexibility_rows(self.table, self.grid, freqs, ky)
-        soil = itf.solve_interface(rows.reshape(n_q * n_p, -1), self.grid)
-        response = track_response(self.track, ky.ravel(), np.broadcast_to(omega, ky.shape).ravel(),
-                                  soil.vertical, soil.rocking)
+        # the symmetric load needs only the symmetric half system: the rocking stiffness is
+        # then NaN, and so the (unused) antisymmetric responses
+        rocking = self.load == "one_rail"
+        soil = itf.solve_interface(rows.reshape(n_q * n_p, -1), self.grid, rocking=rocking)
+        with contextlib.nullcontext() if rocking else np.errstate(invalid="ignore"):
+            response = track_response(self.track, ky.ravel(),
+                                      np.broadcast_to(omega, ky.shape).ravel(), soil.vertical,
+                                      soil.rocking)
         out = self._rail(response).reshape(n_q, n_p, -1)
         n_receiver = self.receivers.shape[0]
         if n_receiver == 0:

@@ -12,6 +12,11 @@ steps. Beyond 1.3 the grid is geometric (ratio 1.02) up to the largest wavenumbe
 need; beyond the table H keeps its last value, the static large-k limit (A/k at the depth of the
 load, 0 below it). H rather than G is tabulated because it tends to a constant.
 
+The k_x integrals evaluate the tables on a whole row of nodes at one k_y
+(:func:`row_intervals`, then :func:`spline_row` for each table): the nodes are nondecreasing, so
+on the geometric part each interval is found by walking on from the previous one instead of by
+a logarithm, and the cubic runs on the real and imaginary parts apart.
+
 Notation
 --------
 =====  ====================  ===========================================  ========
@@ -106,16 +111,17 @@ def green_table(soil: SoilProfile, frequency, *, kappa_max: float,
     kappa, step, n_uniform = kappa_grid(soil, kappa_max)
     k0 = reference_wavenumber(soil, f)
     k = kappa[None, :] * k0[:, None]
-    coefficients, end = [], []
+    coefficients = np.empty((len(tables), f.size, kappa.size - 1, 4), dtype=complex)
+    end = np.empty((len(tables), f.size), dtype=complex)
     cache = {}
-    for component, depth in tables:
+    for i, (component, depth) in enumerate(tables):
         if depth not in cache:
             cache[depth] = green_wavenumber(soil, k, f[:, None], receiver_depth=depth)
         h = getattr(cache[depth], component) * k
         spline = CubicSpline(kappa, h, axis=1)
-        coefficients.append(np.ascontiguousarray(np.moveaxis(spline.c, 0, -1).transpose(1, 0, 2)))
-        end.append(h[:, -1])
-    return GreenTable(np.stack(coefficients), np.stack(end), k0, kappa, step, n_uniform)
+        coefficients[i] = spline.c.transpose(2, 1, 0)        # (power, interval, f) -> (f, interval, power)
+        end[i] = h[:, -1]
+    return GreenTable(coefficients, end, k0, kappa, step, n_uniform)
 
 
 @nb.njit(cache=True, inline="always")
@@ -154,3 +160,49 @@ def table_value(coefficients, end_value, kappa_nodes, step, n_uniform, i_table, 
     """H(κ) of table `i_table` at frequency `i_freq` (cubic spline, constant beyond)."""
     i = table_interval(kappa_nodes, step, n_uniform, kappa)
     return spline_value(coefficients, end_value, kappa_nodes, i_table, i_freq, i, kappa)
+
+
+@nb.njit(cache=True, inline="always")
+def row_intervals(kappa_nodes, step, n_uniform, kappa, index):
+    """Table intervals of a row of κ into `index` (-1 beyond the last node), as
+    :func:`table_interval` gives them; on the geometric part the interval is found by walking
+    from that of the previous value, so a nondecreasing row (the k_x nodes of a grid at one
+    k_y) costs no logarithm."""
+    n_interval = kappa_nodes.shape[0] - 1
+    last = kappa_nodes[n_interval]
+    split = kappa_nodes[n_uniform]
+    i = n_uniform
+    for n in range(kappa.shape[0]):
+        x = kappa[n]
+        if x >= last:
+            index[n] = -1
+        elif x < split:
+            j = int(x / step)
+            index[n] = j if j < n_uniform else n_uniform - 1
+        else:
+            while i > n_uniform and x < kappa_nodes[i]:
+                i -= 1
+            while i < n_interval - 1 and x >= kappa_nodes[i + 1]:
+                i += 1
+            index[n] = i
+
+
+@nb.njit(cache=True, inline="always")
+def spline_row(coefficients, end_value, kappa_nodes, i_table, i_freq, index, kappa, scale,
+               out_re, out_im):
+    """H(κ_n) scale_n of table `i_table` at frequency `i_freq` for a row of κ in the intervals
+    `index` (:func:`row_intervals`), real and imaginary parts into `out_re`, `out_im`."""
+    c = coefficients[i_table, i_freq]
+    end = end_value[i_table, i_freq]
+    for n in range(kappa.shape[0]):
+        i = index[n]
+        if i < 0:
+            h_re = end.real
+            h_im = end.imag
+        else:
+            dx = kappa[n] - kappa_nodes[i]
+            ci = c[i]
+            h_re = ((ci[0].real * dx + ci[1].real) * dx + ci[2].real) * dx + ci[3].real
+            h_im = ((ci[0].imag * dx + ci[1].imag) * dx + ci[2].imag) * dx + ci[3].imag
+        out_re[n] = h_re * scale[n]
+        out_im[n] = h_im * scale[n]

@@ -20,7 +20,18 @@ u_b + x_j φ_b), so the soil acts on the track through the 2x2 (diagonal, by sym
 stiffness S = Δ Φᵀ F⁻¹ Φ, Φ = [1, x_j]: S_v = Δ 1ᵀF⁻¹1 [N/m²], S_θ = Δ xᵀF⁻¹x [N m/m], and
 the tractions are t = F⁻¹1 u_b + F⁻¹x φ_b. The symmetric and antisymmetric halves of the
 mesh are solved separately (two systems of size n_e/2, by compiled Gaussian elimination with
-partial pivoting, one pair per thread).
+partial pivoting, one pair per thread); a load symmetric about the track axis needs only the
+first.
+
+Cost. The rows are one compiled kernel per block of (frequency, k_y) pairs, one pair per
+thread: G_zz at the n_node k_x nodes of the pair (k_r = √(k_x² + k_y²), the table interval
+found by walking along the nondecreasing nodes, the cubic in real arithmetic), then the
+n_e sums Σ_n G_zz weights[f, m, n] as real dot products, four elements per pass over the
+nodes (vectorised). A BLAS product in their place (the same Green's functions stored as a
+matrix, then one real product per frequency) measured as fast on one thread but 1.9 times
+slower on the shared 2 cores, and 5 times slower while another process held a core (the
+matrix makes a round trip through memory, and OpenBLAS's threads compete with numba's), so
+the sums stay compiled.
 
 Notation
 --------
@@ -29,6 +40,8 @@ b      half_width    half-width of the footprint                  m
 n_e    n_element     number of interface elements (even)          -
 Δ      -             element width 2b / n_e                       m
 k_0    -             ω / C_s,min                                  rad/m
+F_m    rows          Toeplitz row: flexibility at distance mΔ     m³/N
+n_node -             k_x nodes of one frequency's grid            -
 =====  ============  ==========================================  =========
 """
 
@@ -40,7 +53,13 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
-from railvib.track_soil.green_table import KAPPA_SPLIT, MIN_DAMPING, GreenTable, table_value
+from railvib.track_soil.green_table import (
+    KAPPA_SPLIT,
+    MIN_DAMPING,
+    GreenTable,
+    row_intervals,
+    spline_row,
+)
 from railvib.track_soil.quadrature import filon_weights, gauss_panels
 
 __all__ = ["InterfaceGrid", "InterfaceSolution", "element_count", "interface_grid",
@@ -74,8 +93,8 @@ def element_count(half_width: float, shortest_wavelength: float) -> int:
 class InterfaceGrid(NamedTuple):
     """The k_x grid of the flexibility rows and its weights (per frequency).
 
-    kx_nodes (n_frequency, n_node) [rad/m]; weights (n_frequency, n_node, n_e) real, so that
-    F_m = G_zz(k_r) @ weights[f, :, m] [m³/N]; centres (n_e,) [m]; width Δ [m].
+    kx_nodes (n_frequency, n_node) [rad/m], nondecreasing; weights (n_frequency, n_e, n_node)
+    real, so that F_m = weights[f, m] @ G_zz(k_r) [m³/N]; centres (n_e,) [m]; width Δ [m].
     """
 
     kx_nodes: np.ndarray
@@ -118,7 +137,7 @@ def interface_grid(reference_wavenumber, *, half_width: float, n_element: int,
         split = exact - 0.5 * w[:, m + 2] - 0.5 * w[:, abs(m - 1) + 1]
         weights[:, m] = np.where(low_k, exact * sinc2, split * amp_high)
     centres = -half_width + delta * (np.arange(n_element) + 0.5)
-    return InterfaceGrid(nodes, np.ascontiguousarray(weights.transpose(0, 2, 1)), centres, delta)
+    return InterfaceGrid(nodes, weights, centres, delta)
 
 
 class InterfaceSolution(NamedTuple):
@@ -138,67 +157,101 @@ def flexibility_rows(table: GreenTable, grid: InterfaceGrid, freq_index, ky) -> 
     """Toeplitz rows F_m for a chunk of frequencies, shape (n_chunk, n_pair, n_e) [m³/N].
 
     `freq_index` (n_chunk,) indexes the frequencies, `ky` (n_chunk, n_pair) [rad/m]."""
-    out = np.empty((*ky.shape, grid.weights.shape[2]), dtype=complex)
+    out = np.empty((*ky.shape, grid.weights.shape[1]), dtype=complex)
     _rows_kernel(table.coefficients, table.end_value, table.kappa, table.step, table.n_uniform,
                  table.reference_wavenumber, np.ascontiguousarray(freq_index, dtype=np.int64),
                  np.ascontiguousarray(ky, dtype=float), grid.kx_nodes, grid.weights, out)
     return out
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
 def _rows_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, reference, freq_index,
                  ky, kx_nodes, weights, out):
-    """``out[q, p, m] = Σ_n G_zz(hypot(k_x,n, k_y)) weights[f, n, m]`` (surface table 0), one
-    pair per thread (compiled in place of a BLAS product, whose threads would compete with
-    numba's on a shared machine)."""
+    """``out[q, p, m] = Σ_n G_zz(k_r,n) weights[f, m, n]``, k_r,n = (k_x,n² + k_y²)^½ (surface
+    table 0), one pair per thread: the Green's functions of the row by
+    :func:`~railvib.track_soil.green_table.spline_row` (real and imaginary parts apart), then
+    one real dot product per element and part (vectorised: the sums may be reassociated)."""
     n_q, n_p = ky.shape
-    n_node, n_e = weights.shape[1], weights.shape[2]
+    n_e, n_node = weights.shape[1], weights.shape[2]
     for qp in nb.prange(n_q * n_p):
         q = qp // n_p
         p = qp % n_p
         f = freq_index[q]
-        k0 = reference[f]
-        kyv = ky[q, p]
-        acc_re = np.zeros(n_e)
-        acc_im = np.zeros(n_e)
+        inv_k0 = 1.0 / reference[f]
+        ky2 = ky[q, p] * ky[q, p]
+        kx = kx_nodes[f]
+        kappa = np.empty(n_node)
+        inv_kr = np.empty(n_node)
+        index = np.empty(n_node, dtype=np.int64)
+        g_re = np.empty(n_node)
+        g_im = np.empty(n_node)
         for n in range(n_node):
-            k_r = math.hypot(kx_nodes[f, n], kyv)
-            g = table_value(coefficients, end_value, kappa_nodes, step, n_uniform, 0, f,
-                            k_r / k0) / k_r
-            g_re, g_im = g.real, g.imag
-            w = weights[f, n]
-            for m in range(n_e):
-                acc_re[m] += g_re * w[m]
-                acc_im[m] += g_im * w[m]
-        for m in range(n_e):
-            out[q, p, m] = acc_re[m] + 1j * acc_im[m]
+            k_r = math.sqrt(kx[n] * kx[n] + ky2)
+            inv_kr[n] = 1.0 / k_r
+            kappa[n] = k_r * inv_k0
+        row_intervals(kappa_nodes, step, n_uniform, kappa, index)
+        spline_row(coefficients, end_value, kappa_nodes, 0, f, index, kappa, inv_kr, g_re, g_im)
+        # four elements per pass over the nodes (the Green's functions loaded once for four)
+        n_four = n_e - n_e % 4
+        for m in range(0, n_four, 4):
+            w_0 = weights[f, m]
+            w_1 = weights[f, m + 1]
+            w_2 = weights[f, m + 2]
+            w_3 = weights[f, m + 3]
+            r_0 = i_0 = r_1 = i_1 = r_2 = i_2 = r_3 = i_3 = 0.0
+            for n in range(n_node):
+                r_0 += g_re[n] * w_0[n]
+                i_0 += g_im[n] * w_0[n]
+                r_1 += g_re[n] * w_1[n]
+                i_1 += g_im[n] * w_1[n]
+                r_2 += g_re[n] * w_2[n]
+                i_2 += g_im[n] * w_2[n]
+                r_3 += g_re[n] * w_3[n]
+                i_3 += g_im[n] * w_3[n]
+            out[q, p, m] = complex(r_0, i_0)
+            out[q, p, m + 1] = complex(r_1, i_1)
+            out[q, p, m + 2] = complex(r_2, i_2)
+            out[q, p, m + 3] = complex(r_3, i_3)
+        for m in range(n_four, n_e):
+            w = weights[f, m]
+            s_re = 0.0
+            s_im = 0.0
+            for n in range(n_node):
+                s_re += g_re[n] * w[n]
+                s_im += g_im[n] * w[n]
+            out[q, p, m] = complex(s_re, s_im)
 
 
-def solve_interface(rows, grid: InterfaceGrid) -> InterfaceSolution:
-    """Footprint stiffness and tractions from the flexibility rows, shape (n_pair, n_e)."""
+def solve_interface(rows, grid: InterfaceGrid, *, rocking: bool = True) -> InterfaceSolution:
+    """Footprint stiffness and tractions from the flexibility rows, shape (n_pair, n_e).
+
+    With `rocking` False only the symmetric half system is solved (a load symmetric about the
+    track axis needs no more): ``rocking`` and ``traction_rocking`` are then NaN."""
     n_e = rows.shape[1]
     h = n_e // 2
     x_half = np.ascontiguousarray(grid.centres[:h])
     v = np.empty((rows.shape[0], h), dtype=complex)
-    w = np.empty((rows.shape[0], h), dtype=complex)
-    _solve_halves(np.ascontiguousarray(rows, dtype=complex), x_half, v, w)
+    w = np.full((rows.shape[0], h), np.nan, dtype=complex)
+    _solve_halves(np.ascontiguousarray(rows, dtype=complex), x_half, v, w, rocking)
     delta = grid.width
     vertical = 2.0 * delta * v.sum(axis=1)
-    rocking = 2.0 * delta * (w * x_half).sum(axis=1)
+    rocking_stiffness = 2.0 * delta * (w * x_half).sum(axis=1)
     traction_v = np.concatenate([v, v[:, ::-1]], axis=1)
     traction_r = np.concatenate([w, -w[:, ::-1]], axis=1)
-    return InterfaceSolution(vertical, rocking, traction_v, traction_r)
+    return InterfaceSolution(vertical, rocking_stiffness, traction_v, traction_r)
 
 
 @nb.njit(cache=True, parallel=True)
-def _solve_halves(rows, x_half, v, w):
-    """Per pair: (T + H) v = 1 and (T − H) w = x on the left half of the mesh, with
-    T_ij = F_|i−j| and H_ij = F_{n_e−1−i−j} (the mirror images); Gaussian elimination with
-    partial pivoting."""
+def _solve_halves(rows, x_half, v, w, rocking):
+    """Per pair: (T + H) v = 1 and, if `rocking`, (T − H) w = x on the left half of the mesh,
+    with T_ij = F_|i−j| and H_ij = F_{n_e−1−i−j} (the mirror images); Gaussian elimination
+    with partial pivoting (by the largest |a|², which needs no square root)."""
     n_pair, n_e = rows.shape
     h = n_e // 2
+    n_system = 2 if rocking else 1
     for p in nb.prange(n_pair):
-        for sign in (1.0, -1.0):
+        for i_system in range(n_system):
+            sign = 1.0 if i_system == 0 else -1.0
             a = np.empty((h, h + 1), dtype=np.complex128)
             for i in range(h):
                 for j in range(h):
@@ -206,9 +259,12 @@ def _solve_halves(rows, x_half, v, w):
                 a[i, h] = 1.0 if sign > 0 else x_half[i]
             for c in range(h):
                 pivot = c
+                size = a[c, c].real ** 2 + a[c, c].imag ** 2
                 for i in range(c + 1, h):
-                    if abs(a[i, c]) > abs(a[pivot, c]):
+                    s_i = a[i, c].real ** 2 + a[i, c].imag ** 2
+                    if s_i > size:
                         pivot = i
+                        size = s_i
                 if pivot != c:
                     for j in range(c, h + 1):
                         a[c, j], a[pivot, j] = a[pivot, j], a[c, j]

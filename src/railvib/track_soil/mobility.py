@@ -156,9 +156,11 @@ def coupled_integrand(track, soil, frequency, receivers, load, n_e):
     grid = itf.interface_grid(k0, half_width=half_width, n_element=n_e, damping=beta)
     kx_max = float(np.max(grid.kx_nodes[:, -1] / k0))
     depths = sorted(set(receivers[:, 2].tolist())) if receivers.size else []
-    tables = [("zz", 0.0)] + [(c, d) for d in depths for c in ("zz", "rz")]
+    # table 0: G_zz at the surface (the interface); then G_zz, G_rz at each receiver depth,
+    # each distinct table once (a surface receiver's G_zz is table 0)
+    tables = list(dict.fromkeys([("zz", 0.0)] + [(c, d) for d in depths for c in ("zz", "rz")]))
     table = green_table(soil, frequency, kappa_max=kx_max, tables=tables)
-    receiver_tables = np.array([[1 + 2 * depths.index(z), 2 + 2 * depths.index(z)]
+    receiver_tables = np.array([[tables.index(("zz", z)), tables.index(("rz", z))]
                                 for z in receivers[:, 2]], dtype=np.int64).reshape(-1, 2)
     rgrid = None
     if receivers.size:

@@ -15,9 +15,13 @@ wider than 2/b (so that the element phases e^{ik_x x_j}, |x_j| < b, are
 resolved by the 8-point rule) up to K = max(2.6 k_0, 20/D), D the smallest clearance of a
 receiver from the footprint (horizontal distance to its edge or depth); the factor
 e^{−ik_x x_r} is integrated exactly (Filon–Gauss), so far receivers cost no more nodes.
-One compiled kernel does it all per (frequency, k_y) pair (one pair per thread): the load
-transform from tabulated 2cos(k_x x_j), 2sin(k_x x_j), the Green's functions of each receiver
-depth (evaluated once per node), the sums over the nodes and the tail terms.
+One compiled kernel does it all per (frequency, k_y) pair (one pair per thread), in real
+arithmetic on rows over the k_x nodes (vectorised): the load transform from tabulated
+2cos(k_x x_j) N̂(k_x), 2sin(k_x x_j) N̂(k_x) (four elements per pass over the nodes; the
+antisymmetric part only for a load that has one), the Green's functions of each receiver
+depth (the table interval found once per node, by walking along the nondecreasing nodes), the
+products G P, the sums over the nodes with the Filon factors C, D, k_x C, k_x D of each
+receiver, and the tail terms (the tail amplitudes once per depth).
 
 Beyond K the integrand is not negligible in the quasi-static range (G ~ 1/k does not decay and
 the footprint's transform decays slowly): writing the load transform by element edges ξ_e,
@@ -28,11 +32,16 @@ term is 1.5 % of the tail at most (a ∝ k^{-2}: relative 3!/(K d)²), and the t
 
 Notation
 --------
-=====  ============  ==============================================  =======
-x_r    receivers     receiver abscissa from the track centre line     m
-z_r    -             receiver depth                                   m
-D      clearance     distance of a receiver from the footprint         m
-=====  ============  ==============================================  =======
+=====  ==============  ==============================================  =======
+x_r    receivers       receiver abscissa from the track centre line     m
+z_r    -               receiver depth                                   m
+D      clearance       distance of a receiver from the footprint         m
+N̂      -               Δ sinc(k_xΔ/2), transform of one element          m
+P_s    -               symmetric part of the load transform              N/m
+Q_a    -               antisymmetric part of the load transform          N/m
+C      weight_even     Re(W⁻ + W⁺), W∓ Filon weights of e^{∓ik_x x_r}     rad/m
+D      weight_odd      Im(W⁻ − W⁺)                                       rad/m
+=====  ==============  ==============================================  =======
 """
 
 from __future__ import annotations
@@ -48,6 +57,8 @@ from railvib.track_soil.green_table import (
     KAPPA_SPLIT,
     MIN_DAMPING,
     GreenTable,
+    row_intervals,
+    spline_row,
     spline_value,
     table_interval,
 )
@@ -56,22 +67,23 @@ from railvib.track_soil.quadrature import filon_weights, gauss_panels
 __all__ = ["ReceiverGrid", "radiated_field", "receiver_grid"]
 
 CLEARANCE_FACTOR = 20.0
-_STEP = 1e-3  # relative step of the derivative of the tail amplitude
 """The k_x integral of the radiated field runs to CLEARANCE_FACTOR / D at least."""
+_STEP = 1e-3  # relative step of the derivative of the tail amplitude
 
 
 class ReceiverGrid(NamedTuple):
     """The k_x grid of the radiated field and its factors.
 
-    kx_nodes (n_frequency, n_node) [rad/m]; centres of the elements (n_e,) [m]; kx_end, the
-    end K of the grid (n_frequency, 1) [rad/m]; edge_distance d = ξ_e − x_r (element edge minus
-    receiver, 1 where d = 0), shape (n_e + 1, n_receiver) [m]; edge_factor e^{iKd}/(id),
-    shape (n_frequency, n_e + 1, n_receiver) [1/m]; element_factor Δ sinc(k_xΔ/2) (shape of
-    the nodes) [m]; weight_even, weight_odd: Re(W⁻ + W⁺) and Im(W⁻ − W⁺) of the Filon weights
-    W∓ of e^{∓ik_x x_r} (W⁻ = conj W⁺), shape (n_frequency, n_node, n_receiver) [rad/m];
-    phase_cos, phase_sin: 2 cos(k_x x_j) and 2 sin(k_x x_j) for the centres x_j of the left
-    half of the mesh, shape (n_frequency, n_node, n_e/2); edge_factor_2 = edge_factor / (id),
-    same shape as edge_factor [1/m²].
+    kx_nodes (n_frequency, n_node) [rad/m], nondecreasing; centres of the elements (n_e,) [m];
+    kx_end, the end K of the grid (n_frequency, 1) [rad/m]; edge_distance d = ξ_e − x_r
+    (element edge minus receiver, 1 where d = 0), shape (n_e + 1, n_receiver) [m];
+    edge_factor e^{iKd}/(id), shape (n_frequency, n_receiver, n_e + 1) [1/m]; edge_factor_2 =
+    edge_factor / (id), same shape [1/m²]; phase_cos, phase_sin: 2 cos(k_x x_j) N̂(k_x) and
+    2 sin(k_x x_j) N̂(k_x), N̂ = Δ sinc(k_xΔ/2), for the centres x_j of the left half of the
+    mesh, shape (n_frequency, n_e/2, n_node) [m]; weight_even, weight_odd: C = Re(W⁻ + W⁺)
+    and D = Im(W⁻ − W⁺) of the Filon weights W∓ of e^{∓ik_x x_r} (W⁻ = conj W⁺), and
+    weight_even_kx, weight_odd_kx: k_x C and k_x D, shape (n_frequency, n_receiver, n_node)
+    [rad/m, rad²/m²].
     """
 
     kx_nodes: np.ndarray
@@ -79,12 +91,13 @@ class ReceiverGrid(NamedTuple):
     kx_end: np.ndarray
     edge_distance: np.ndarray
     edge_factor: np.ndarray
-    element_factor: np.ndarray
-    weight_even: np.ndarray
-    weight_odd: np.ndarray
+    edge_factor_2: np.ndarray
     phase_cos: np.ndarray
     phase_sin: np.ndarray
-    edge_factor_2: np.ndarray
+    weight_even: np.ndarray
+    weight_odd: np.ndarray
+    weight_even_kx: np.ndarray
+    weight_odd_kx: np.ndarray
 
 
 def receiver_grid(reference_wavenumber, receiver_x, *, half_width: float, n_element: int,
@@ -118,20 +131,22 @@ def receiver_grid(reference_wavenumber, receiver_x, *, half_width: float, n_elem
     safe = np.where(np.abs(d) > 1e-9, d, 1.0)
     edge_factor = np.where(np.abs(d) > 1e-9,
                            np.exp(1j * k_end[:, :, None] * safe) / (1j * safe), 0.0)
-    minus = filon_weights(edges, -x).transpose(0, 2, 1)
-    plus = filon_weights(edges, x).transpose(0, 2, 1)
+    plus = filon_weights(edges, x)                            # (n_f, n_receiver, n_node)
+    minus = plus.conj()                                       # the weights of e^{-ik x_r}
     centres = x0 + delta * np.arange(n_element)
-    phase = nodes[:, :, None] * centres[None, None, : n_element // 2]
+    phase = nodes[:, None, :] * centres[None, : n_element // 2, None]
+    element = (2.0 * delta) * np.sinc(nodes * delta / (2.0 * np.pi))[:, None, :]
+    even = np.ascontiguousarray((minus + plus).real)
+    odd = np.ascontiguousarray((minus - plus).imag)
+    edge_factor = np.ascontiguousarray(edge_factor.transpose(0, 2, 1))
     return ReceiverGrid(
         kx_nodes=nodes, centres=centres,
         kx_end=np.ascontiguousarray(k_end), edge_distance=safe,
         edge_factor=edge_factor,
-        element_factor=delta * np.sinc(nodes * delta / (2.0 * np.pi)),
-        weight_even=np.ascontiguousarray((minus + plus).real),
-        weight_odd=np.ascontiguousarray((minus - plus).imag),
-        phase_cos=np.ascontiguousarray(2.0 * np.cos(phase)),
-        phase_sin=np.ascontiguousarray(2.0 * np.sin(phase)),
-        edge_factor_2=np.ascontiguousarray(edge_factor / (1j * safe[None])))
+        edge_factor_2=edge_factor / (1j * safe.T[None]),
+        phase_cos=element * np.cos(phase), phase_sin=element * np.sin(phase),
+        weight_even=even, weight_odd=odd,
+        weight_even_kx=even * nodes[:, None, :], weight_odd_kx=odd * nodes[:, None, :])
 
 
 def radiated_field(table: GreenTable, grid: ReceiverGrid, receiver_tables, freq_index, ky,
@@ -162,8 +177,9 @@ def radiated_field(table: GreenTable, grid: ReceiverGrid, receiver_tables, freq_
                   table.reference_wavenumber, np.ascontiguousarray(depth_tables),
                   np.ascontiguousarray(depth_index.ravel(), dtype=np.int64), fi, ky,
                   np.ascontiguousarray(tractions, dtype=complex), grid.kx_nodes,
-                  grid.element_factor, grid.phase_cos, grid.phase_sin, grid.weight_even,
-                  grid.weight_odd, grid.kx_end, grid.edge_factor, grid.edge_factor_2, out)
+                  grid.phase_cos, grid.phase_sin, grid.weight_even, grid.weight_odd,
+                  grid.weight_even_kx, grid.weight_odd_kx, grid.kx_end, grid.edge_factor,
+                  grid.edge_factor_2, out)
     return out
 
 
@@ -177,15 +193,30 @@ def _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform, i_zz, i_r
     return g_zz, g_rz
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, inline="always")
+def _add_four(acc_re, acc_im, c_0, c_1, c_2, c_3, row_0, row_1, row_2, row_3):
+    """acc += Σ_i c_i row_i for four complex coefficients and real rows (real and imaginary
+    parts apart)."""
+    for n in range(acc_re.shape[0]):
+        acc_re[n] += (c_0.real * row_0[n] + c_1.real * row_1[n]) + (c_2.real * row_2[n]
+                                                                    + c_3.real * row_3[n])
+        acc_im[n] += (c_0.imag * row_0[n] + c_1.imag * row_1[n]) + (c_2.imag * row_2[n]
+                                                                    + c_3.imag * row_3[n])
+
+
+@nb.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
 def _field_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, reference,
                   depth_tables, depth_index, freq_index, ky, tractions, kx_nodes,
-                  element_factor, phase_cos, phase_sin, weight_even, weight_odd, kx_end,
-                  edge_factor, edge_factor_2, out):
-    """``out[q, p, r, c]``: the k_x integral of the module docstring, per (frequency, k_y) pair:
-    load transform P(±k_x) from the symmetric and antisymmetric halves of the tractions,
-    Σ_n [W⁻ G_c(k_x) P(k_x) + W⁺ G_c(−k_x) P(−k_x)], and the tail beyond K by its two endpoint
-    terms; G_x(−k) = −G_x(k), G_y and G_z even."""
+                  phase_cos, phase_sin, weight_even, weight_odd, weight_even_kx, weight_odd_kx,
+                  kx_end, edge_factor, edge_factor_2, out):
+    """``out[q, p, r, c]``: the k_x integral of the module docstring, per (frequency, k_y) pair
+    (one pair per thread), in real arithmetic on rows of nodes (vectorised; the sums may be
+    reassociated): the load transform P(±k_x) = P_s ± i Q_a from the symmetric and
+    antisymmetric halves of the tractions, the Green's functions of each depth
+    (:func:`~railvib.track_soil.green_table.spline_row`), the products G P_s and G Q_a, then per
+    receiver the node sums with the Filon factors (with W⁻ = conj W⁺: W⁻P(k) + W⁺P(−k) =
+    C P_s − D Q_a and W⁻P(k) − W⁺P(−k) = i (D P_s + C Q_a); G_x(−k) = −G_x(k), G_y and G_z
+    even), and the tail beyond K by its two endpoint terms."""
     n_q, n_p = ky.shape
     n_node = kx_nodes.shape[1]
     n_e = tractions.shape[2]
@@ -196,70 +227,106 @@ def _field_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, referen
         q = qp // n_p
         p = qp % n_p
         f = freq_index[q]
-        k0 = reference[f]
+        inv_k0 = 1.0 / reference[f]
         kyv = ky[q, p]
         t = tractions[q, p]
-        sym = np.empty(half, dtype=np.complex128)
-        anti = np.empty(half, dtype=np.complex128)
+        # load transform on the nodes: P_s = Σ_j s_j 2cos(k x_j) N̂, Q_a = Σ_j a_j 2sin(k x_j) N̂
+        work = np.empty((19, n_node))          # one allocation per pair for the node rows
+        ps_re, ps_im, qa_re, qa_im = work[0], work[1], work[2], work[3]
+        ps_re[:] = 0.0
+        ps_im[:] = 0.0
+        qa_re[:] = 0.0
+        qa_im[:] = 0.0
         has_anti = False
         for j in range(half):
-            sym[j] = 0.5 * (t[j] + t[n_e - 1 - j])
-            anti[j] = 0.5 * (t[j] - t[n_e - 1 - j])
-            if anti[j] != 0:
+            if t[j] != t[n_e - 1 - j]:
                 has_anti = True
-        acc = np.zeros((n_rec, 3), dtype=np.complex128)
-        g_zz_c = np.empty(n_depth, dtype=np.complex128)
-        g_rz_c = np.empty(n_depth, dtype=np.complex128)
-        for n in range(n_node):
-            kx = kx_nodes[f, n]
-            # P(±k_x) = F (P_s ± i Q_a): symmetric and antisymmetric parts of the transform
-            p_sym = 0j
-            q_anti = 0j
-            for j in range(half):
-                p_sym += sym[j] * phase_cos[f, n, j]
+        # four elements per pass over the nodes (a quarter of the loads and stores of the
+        # sums); past the last element the coefficients are 0
+        for j in range(0, half, 4):
+            j_1 = min(j + 1, half - 1)
+            j_2 = min(j + 2, half - 1)
+            j_3 = min(j + 3, half - 1)
+            c_0 = 0.5 * (t[j] + t[n_e - 1 - j])
+            c_1 = 0.5 * (t[j_1] + t[n_e - 1 - j_1]) if j + 1 < half else 0j
+            c_2 = 0.5 * (t[j_2] + t[n_e - 1 - j_2]) if j + 2 < half else 0j
+            c_3 = 0.5 * (t[j_3] + t[n_e - 1 - j_3]) if j + 3 < half else 0j
+            _add_four(ps_re, ps_im, c_0, c_1, c_2, c_3, phase_cos[f, j], phase_cos[f, j_1],
+                      phase_cos[f, j_2], phase_cos[f, j_3])
             if has_anti:
-                for j in range(half):
-                    q_anti += anti[j] * phase_sin[f, n, j]
-            p_sym *= element_factor[f, n]
-            q_anti *= element_factor[f, n]
-            k_r = math.hypot(kx, kyv)
-            for d in range(n_depth):
-                gz, gr = _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform,
-                                     depth_tables[d, 0], depth_tables[d, 1], f, k_r, k0)
-                g_zz_c[d] = gz
-                g_rz_c[d] = gr
-            # with W⁻ = conj(W⁺): W⁻P(k) + W⁺P(−k) = C P_s − D Q_a and
-            # W⁻P(k) − W⁺P(−k) = i (D P_s + C Q_a), C = Re(W⁻ + W⁺), D = Im(W⁻ − W⁺)
+                c_0 = 0.5 * (t[j] - t[n_e - 1 - j])
+                c_1 = 0.5 * (t[j_1] - t[n_e - 1 - j_1]) if j + 1 < half else 0j
+                c_2 = 0.5 * (t[j_2] - t[n_e - 1 - j_2]) if j + 2 < half else 0j
+                c_3 = 0.5 * (t[j_3] - t[n_e - 1 - j_3]) if j + 3 < half else 0j
+                _add_four(qa_re, qa_im, c_0, c_1, c_2, c_3, phase_sin[f, j], phase_sin[f, j_1],
+                          phase_sin[f, j_2], phase_sin[f, j_3])
+        kx = kx_nodes[f]
+        kappa, inv_kr, inv_kr2 = work[4], work[5], work[6]
+        index = np.empty(n_node, dtype=np.int64)
+        ky2 = kyv * kyv
+        for n in range(n_node):
+            k_r = math.sqrt(kx[n] * kx[n] + ky2)
+            inv_kr[n] = 1.0 / k_r
+            inv_kr2[n] = inv_kr[n] * inv_kr[n]
+            kappa[n] = k_r * inv_k0
+        row_intervals(kappa_nodes, step, n_uniform, kappa, index)
+        gz_re, gz_im, gr_re, gr_im = work[7], work[8], work[9], work[10]
+        # products G P_s (a: G_rz, b: G_zz) and G Q_a (c: G_rz, e: G_zz), per depth
+        a_re, a_im, b_re, b_im = work[11], work[12], work[13], work[14]
+        c_re, c_im, e_re, e_im = work[15], work[16], work[17], work[18]
+        acc = np.zeros((n_rec, 3), dtype=np.complex128)
+        for d in range(n_depth):
+            spline_row(coefficients, end_value, kappa_nodes, depth_tables[d, 0], f, index,
+                       kappa, inv_kr, gz_re, gz_im)
+            spline_row(coefficients, end_value, kappa_nodes, depth_tables[d, 1], f, index,
+                       kappa, inv_kr2, gr_re, gr_im)
+            for n in range(n_node):
+                a_re[n] = gr_re[n] * ps_re[n] - gr_im[n] * ps_im[n]
+                a_im[n] = gr_re[n] * ps_im[n] + gr_im[n] * ps_re[n]
+                b_re[n] = gz_re[n] * ps_re[n] - gz_im[n] * ps_im[n]
+                b_im[n] = gz_re[n] * ps_im[n] + gz_im[n] * ps_re[n]
+            if has_anti:
+                for n in range(n_node):
+                    c_re[n] = gr_re[n] * qa_re[n] - gr_im[n] * qa_im[n]
+                    c_im[n] = gr_re[n] * qa_im[n] + gr_im[n] * qa_re[n]
+                    e_re[n] = gz_re[n] * qa_re[n] - gz_im[n] * qa_im[n]
+                    e_im[n] = gz_re[n] * qa_im[n] + gz_im[n] * qa_re[n]
             for r in range(n_rec):
-                d = depth_index[r]
-                c_w = weight_even[f, n, r]
-                d_w = weight_odd[f, n, r]
-                even = c_w * p_sym - d_w * q_anti
-                odd = d_w * p_sym + c_w * q_anti
-                gr = g_rz_c[d]
-                acc[r, 0] += gr * kx * odd
-                acc[r, 1] += gr * even
-                acc[r, 2] += g_zz_c[d] * even
-        for r in range(n_rec):
-            acc[r, 0] *= 1j
-            acc[r, 1] *= kyv
-        # the tail beyond K: edge coefficients c_e = t_{e-1} - t_e (t_{-1} = t_{n_e} = 0)
+                if depth_index[r] != d:
+                    continue
+                w_c = weight_even[f, r]
+                w_d = weight_odd[f, r]
+                w_ckx = weight_even_kx[f, r]
+                w_dkx = weight_odd_kx[f, r]
+                x_re = 0.0
+                x_im = 0.0
+                y_re = 0.0
+                y_im = 0.0
+                z_re = 0.0
+                z_im = 0.0
+                for n in range(n_node):
+                    x_re += a_re[n] * w_dkx[n]
+                    x_im += a_im[n] * w_dkx[n]
+                    y_re += a_re[n] * w_c[n]
+                    y_im += a_im[n] * w_c[n]
+                    z_re += b_re[n] * w_c[n]
+                    z_im += b_im[n] * w_c[n]
+                if has_anti:
+                    for n in range(n_node):
+                        x_re += c_re[n] * w_ckx[n]
+                        x_im += c_im[n] * w_ckx[n]
+                        y_re -= c_re[n] * w_d[n]
+                        y_im -= c_im[n] * w_d[n]
+                        z_re -= e_re[n] * w_d[n]
+                        z_im -= e_im[n] * w_d[n]
+                acc[r, 0] = 1j * complex(x_re, x_im)
+                acc[r, 1] = kyv * complex(y_re, y_im)
+                acc[r, 2] = complex(z_re, z_im)
+        # the tail beyond K: edge coefficients c_e = t_{e-1} - t_e (t_{-1} = t_{n_e} = 0);
+        # the amplitudes G_c/(ik) at K and K(1 ± step), once per depth
         k_end = kx_end[f, 0]
-        amp = np.empty((3, 3), dtype=np.complex128)                   # (point, component)
-        for r in range(n_rec):
-            plus1 = 0j
-            minus1 = 0j
-            plus2 = 0j
-            minus2 = 0j
-            for e in range(n_e + 1):
-                c = (t[e - 1] if e > 0 else 0j) - (t[e] if e < n_e else 0j)
-                e1 = edge_factor[f, e, r]
-                e2 = edge_factor_2[f, e, r]
-                plus1 += c * e1
-                minus1 += c * e1.conjugate()
-                plus2 += c * e2
-                minus2 += c * e2.conjugate()
-            d = depth_index[r]
+        amp = np.empty((n_depth, 3, 3), dtype=np.complex128)         # (depth, point, component)
+        for d in range(n_depth):
             for i_point in range(3):
                 if i_point == 1:
                     k = k_end * (1.0 - _STEP)
@@ -269,14 +336,31 @@ def _field_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, referen
                     k = k_end
                 k_r = math.hypot(k, kyv)
                 gz, gr = _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform,
-                                     depth_tables[d, 0], depth_tables[d, 1], f, k_r, k0)
-                amp[i_point, 0] = gr * k / (1j * k)
-                amp[i_point, 1] = gr * kyv / (1j * k)
-                amp[i_point, 2] = gz / (1j * k)
+                                     depth_tables[d, 0], depth_tables[d, 1], f, k_r,
+                                     reference[f])
+                amp[d, i_point, 0] = gr * k / (1j * k)
+                amp[d, i_point, 1] = gr * kyv / (1j * k)
+                amp[d, i_point, 2] = gz / (1j * k)
+        for r in range(n_rec):
+            plus1 = 0j
+            minus1 = 0j
+            plus2 = 0j
+            minus2 = 0j
+            e1_row = edge_factor[f, r]
+            e2_row = edge_factor_2[f, r]
+            for e in range(n_e + 1):
+                c = (t[e - 1] if e > 0 else 0j) - (t[e] if e < n_e else 0j)
+                e1 = e1_row[e]
+                e2 = e2_row[e]
+                plus1 += c * e1
+                minus1 += c * e1.conjugate()
+                plus2 += c * e2
+                minus2 += c * e2.conjugate()
+            d = depth_index[r]
             for c in range(3):
                 parity = -1.0 if c == 0 else 1.0
-                a = amp[0, c]
-                da = (amp[2, c] - amp[1, c]) / (2.0 * _STEP * k_end)
+                a = amp[d, 0, c]
+                da = (amp[d, 2, c] - amp[d, 1, c]) / (2.0 * _STEP * k_end)
                 acc[r, c] += -a * (plus1 - parity * minus1) + da * (plus2 - parity * minus2)
         for r in range(n_rec):
             for c in range(3):

@@ -58,6 +58,29 @@ def test_complex_variables_and_scenario_round_trip_exactly(tmp_path):
     assert back.attrs["railvib_version"]
 
 
+def test_the_classic_format_of_the_cache_round_trips_dtypes_and_values_exactly(tmp_path):
+    dataset = _dataset().assign(
+        elements=(("receiver",), np.array([24, 32, 40], dtype=np.int64),
+                  {"units": "1", "long_name": "interface elements"}),
+        index=(("receiver",), np.arange(3), {"units": "1", "long_name": "receiver index"}))
+    dataset = dataset.assign_coords(component=dataset["component"].astype("<U1"))
+    path = write_results(dataset, tmp_path / "entry.nc", file_format="netcdf3")
+    assert path.read_bytes()[:3] == b"CDF"                 # the classic format, not HDF5
+    back = read_results(path)
+    for name, variable in dataset.variables.items():
+        assert back[name].dtype == variable.dtype, name    # int64 and <U1 come back as such
+        np.testing.assert_array_equal(back[name].values, variable.values)  # bit for bit
+        assert back[name].attrs == variable.attrs, name     # the dtype tag is not left behind
+
+
+def test_the_classic_format_refuses_integers_beyond_int32(tmp_path):
+    dataset = _dataset().assign(big=(("receiver",), np.array([1, 2, 2**40]),
+                                     {"units": "1", "long_name": "too big"}))
+    with pytest.raises(ValueError, match="'big' has integers beyond int32"):
+        write_results(dataset, tmp_path / "entry.nc", file_format="netcdf3")
+    assert not (tmp_path / "entry.nc").exists()
+
+
 def test_a_variable_without_units_is_refused(tmp_path):
     dataset = _dataset().assign(bare=(("receiver",), np.zeros(3)))
     with pytest.raises(ValueError, match="'bare' has no 'units'"):

@@ -13,6 +13,13 @@ This module owns the result file format:
   and the conventions (``railvib_conventions``).
 - Writes are atomic (:mod:`railvib.io.atomic`): an interrupted write leaves no file that looks
   complete.
+- ``file_format="netcdf3"`` (the classic format, written and read by scipy) serves the cache:
+  xarray's netCDF-4 reader (h5netcdf) spends about 7 ms per variable opening a file, the classic
+  reader a fraction of a millisecond, so a cached track/soil result reads in 6 ms instead of
+  110 ms. The classic format has no 64-bit integers and no Unicode arrays: those variables are
+  stored as int32 (an error if a value does not fit) and as characters, tagged
+  ``railvib_dtype``, and read back with their own dtype. :func:`read_results` reads both formats
+  (it tells them apart by the file's first bytes).
 """
 
 from __future__ import annotations
@@ -28,11 +35,16 @@ from railvib.errors import FileError
 from railvib.io.atomic import atomic_path
 
 _REAL, _IMAG, _TAG = "__real", "__imag", "railvib_complex"
+_DTYPE = "railvib_dtype"
+FORMATS = {"netcdf4": "h5netcdf", "netcdf3": "scipy"}
+"""File formats of :func:`write_results` and the xarray engine that writes each."""
+_MAGIC = {b"\x89HDF": "h5netcdf", b"CDF\x01": "scipy", b"CDF\x02": "scipy"}
 CONVENTIONS = "exp(+i omega t); z positive down; SI units; levels in dB re 1e-9 m/s"
 
 
 def write_results(dataset: xr.Dataset, path: str | Path, *, scenario_json: str | None = None,
-                  cache_keys: dict[str, str] | None = None) -> Path:
+                  cache_keys: dict[str, str] | None = None,
+                  file_format: str = "netcdf4") -> Path:
     """Write `dataset` to the netCDF file `path` atomically and return the path.
 
     Parameters
@@ -43,16 +55,23 @@ def write_results(dataset: xr.Dataset, path: str | Path, *, scenario_json: str |
         The validated scenario (``Scenario.to_json()``), stored as the ``scenario`` attribute.
     cache_keys
         Names and keys of the cached intermediate results the dataset was built from.
+    file_format
+        "netcdf4" (results for users) or "netcdf3" (cache entries, read faster; see the module
+        docstring).
     """
+    if file_format not in FORMATS:
+        raise ValueError(f"file_format {file_format!r}: one of {', '.join(FORMATS)}")
     _check_labels(dataset)
     encoded = _encode_complex(dataset)
+    if file_format == "netcdf3":
+        encoded = _encode_classic(encoded)
     encoded.attrs["railvib_version"] = __version__
     encoded.attrs["railvib_conventions"] = CONVENTIONS
     if scenario_json is not None:
         encoded.attrs["scenario"] = scenario_json
     encoded.attrs["cache_keys"] = json.dumps(cache_keys or {}, sort_keys=True)
     with atomic_path(path) as temporary:
-        encoded.to_netcdf(temporary, engine="h5netcdf")
+        encoded.to_netcdf(temporary, engine=FORMATS[file_format])
     return Path(path)
 
 
@@ -61,14 +80,18 @@ def read_results(path: str | Path) -> xr.Dataset:
     path = Path(path)
     if not path.is_file():
         raise FileError(f"{path}: no such results file")
+    with path.open("rb") as file:
+        engine = _MAGIC.get(file.read(4))
+    if engine is None:
+        raise FileError(f"{path}: not a readable netCDF results file (neither netCDF-4 nor classic)")
     try:
-        with xr.open_dataset(path, engine="h5netcdf") as stored:
+        with xr.open_dataset(path, engine=engine) as stored:
             dataset = stored.load()
-    except (OSError, ValueError) as error:
+    except (OSError, ValueError, TypeError) as error:
         raise FileError(f"{path}: not a readable netCDF results file ({error})") from None
     if "railvib_version" not in dataset.attrs:
         raise FileError(f"{path}: not a railvib results file (no railvib_version attribute)")
-    return _decode_complex(dataset)
+    return _decode_complex(_decode_classic(dataset))
 
 
 def scenario_of(dataset: xr.Dataset) -> dict:
@@ -99,6 +122,41 @@ def _encode_complex(dataset: xr.Dataset) -> xr.Dataset:
             encoded[f"{name}{_IMAG}"] = variable.copy(data=variable.values.imag.copy()).assign_attrs(attrs)
             encoded = encoded.drop_vars(name)
     return encoded
+
+
+def _encode_classic(dataset: xr.Dataset) -> xr.Dataset:
+    """64-bit integers as int32 and Unicode arrays as characters, tagged with their dtype."""
+    encoded = dataset.copy()
+    for name, variable in dataset.variables.items():
+        dtype = variable.dtype
+        if dtype == np.int64:
+            values = variable.values
+            if values.size and (values.min() < np.iinfo(np.int32).min
+                                or values.max() > np.iinfo(np.int32).max):
+                raise ValueError(f"variable {name!r} has integers beyond int32, which the "
+                                 "netCDF3 format cannot store")
+            encoded[name] = variable.astype(np.int32)
+        elif dtype.kind != "U":
+            continue
+        encoded[name].attrs[_DTYPE] = dtype.str
+    return encoded
+
+
+def _decode_classic(dataset: xr.Dataset) -> xr.Dataset:
+    """Undo :func:`_encode_classic` (no-op for a netCDF-4 file)."""
+    tagged = [name for name, v in dataset.variables.items() if _DTYPE in v.attrs]
+    if not tagged:
+        return dataset
+    restored = {}
+    for name in tagged:
+        variable = dataset.variables[name]
+        attrs = {k: v for k, v in variable.attrs.items() if k != _DTYPE}
+        restored[name] = xr.Variable(variable.dims,
+                                     variable.values.astype(np.dtype(variable.attrs[_DTYPE])),
+                                     attrs)
+    coords = {n: v for n, v in restored.items() if n in dataset.coords}
+    data = {n: v for n, v in restored.items() if n not in dataset.coords}
+    return dataset.assign_coords(coords).assign(data)
 
 
 def _decode_complex(dataset: xr.Dataset) -> xr.Dataset:

@@ -5,6 +5,7 @@ twisted solve from both ends of the track."""
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse
 
 from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
 from railvib.track.symmetric import multiply_pair, upper_pair
@@ -57,6 +58,7 @@ def test_column_pairs_cover_every_column_once_with_one_top_per_pair():
 
 
 def test_twisted_solve_matches_dense_with_and_without_foundation_coupling():
+    """Both substitutions, the skyline loops (coupled) and the dense band rows (uncoupled)."""
     for coupling, n_sleeper in ((5e7, 15), (0.0, 40), (0.0, 2)):
         foundation = Foundation(mass=400.0, stiffness=3e8, damping=1e6,
                                 coupling_stiffness=coupling, coupling_damping=coupling / 500)
@@ -66,6 +68,9 @@ def test_twisted_solve_matches_dense_with_and_without_foundation_coupling():
         A = model.stiffness + 2 / dt * model.damping + 4 / dt**2 * model.mass
         twisted = twisted_factor(A)
         n, m, s = model.n_dof, twisted.n_left, twisted.n_separator
+        # the foundation coupling reaches 10 dofs back: skyline loops; without it the
+        # half-bandwidth is 5 and the dense rows of track.band serve
+        assert twisted.banded == (coupling == 0.0)
         if n_sleeper > 2:
             # a short separator near the middle: two chains of similar length
             assert s <= 2 * (2 * 4 + 2) and abs(m - (n - m - s)) <= n // 4
@@ -79,4 +84,20 @@ def test_twisted_solve_matches_dense_with_and_without_foundation_coupling():
         np.testing.assert_array_equal(b, keep)             # the right-hand side is kept
         # A ~ 4M/dt^2 is well conditioned (cond ~2e4): a backward-stable solve is good to
         # ~1e-12 entry by entry (measured up to 9e-14)
+        np.testing.assert_allclose(x, np.linalg.solve(dense, b), rtol=1e-12, atol=0)
+
+
+def test_twisted_solve_of_matrices_shorter_than_the_band():
+    """Fewer dofs than the band's five (a rigid rail of one element): the dense rows still hold
+    every entry, and the solve is exact."""
+    rng = np.random.default_rng(5)
+    for n in (1, 2, 3, 4, 6):
+        lower = np.tril(rng.standard_normal((n, n)))
+        dense = lower @ lower.T + n * np.eye(n)             # symmetric positive definite
+        twisted = twisted_factor(scipy.sparse.csr_array(dense))
+        assert twisted.banded
+        b = rng.standard_normal(n)
+        x = np.full(n, np.nan)
+        solve_twisted(*twisted.arrays(), b, x)
+        # condition numbers of a few here: a backward-stable solve is exact to a few ulps
         np.testing.assert_allclose(x, np.linalg.solve(dense, b), rtol=1e-12, atol=0)

@@ -119,6 +119,7 @@ SIGNATURE = types.int64(
     MASS_AND_FORCE, WHEEL_CONTACT, _A1, _A1,
     _A1, _A1, _A1, _A2, _A2, _A1,
     _A1, _I1, _I1, _I1, _A1, _I1, _I1, _I1, _I, _I, _A2, _I, _A2, _I, _A2, _A1,
+    _A2, _A2, _A2, _A2,
     _I1, _I1, _A1, _A1, _A1, _A1, _I2, _F, _F,
     _A1, _A1, _A1, _A2, _I1, _I1,
     _A1, _A2, _F, _F,
@@ -134,6 +135,7 @@ def integrate(mass_and_force, wheel_contact, params, laws,
               q, qdot, qddot, effective_inverse, force_jacobian, reference,
               lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, n_left, n_separator,
               border_left, left_row, border_right, right_row, separator, twisted_scale,
+              band_left, band_left_back, band_right, band_right_back,
               column_start, row_index, mass_upper, damping_upper,
               mass_diagonal, damping_diagonal, element_dofs, element_length, y_track,
               u, udot, uddot, rail_window, window_start, rail_index,
@@ -211,7 +213,8 @@ def integrate(mass_and_force, wheel_contact, params, laws,
                           damping_diagonal, x, yv, p)
             solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, n_left,
                           n_separator, border_left, left_row, border_right, right_row,
-                          separator, twisted_scale, p, unew)  # the free response
+                          separator, twisted_scale, band_left, band_left_back, band_right,
+                          band_right_back, p, unew)           # the free response
             for i in range(n_w):
                 s = 0.0
                 for a in range(4):

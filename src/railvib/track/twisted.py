@@ -25,8 +25,10 @@ instead of a multiply-add and a multiply, and the two scalings by :math:`D^{-1}`
 separator, and before the back substitutions) are plain vector products off the chain: 7 %
 faster on a 744-dof track (5.8 to 5.4 us a solve; 6.9 to 6.5 us with the foundation coupling,
 whose long columns keep their dot products). The loop overhead of the short skyline columns
-(2 to 5 entries) is now most of the cost: a dense band with its entries in registers solved
-the uncoupled track in 3.5 us, but the coupling's columns of 12 entries rule a band out.
+(2 to 5 entries) is then most of the cost: where both factors have a half-bandwidth of 5 at
+most (a track without foundation coupling), the substitutions run on dense rows with the last
+unknowns in registers (:mod:`.band`), which solves the 904-dof default track in about 3.5 us
+instead of 6; the coupling's columns of 12 entries keep the skyline loops.
 
 Notation
 --------
@@ -51,7 +53,7 @@ import numpy as np
 import scipy.sparse
 from numba import njit, uint64
 
-from railvib.track import skyline
+from railvib.track import band, skyline
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,10 +71,18 @@ class TwistedFactor:
     right_row: int
     separator: np.ndarray
     scale: np.ndarray    # 1/U_jj per dof of A (1 on S)
+    band: tuple          # (forward, backward) rows of U_L, then of U_R (:mod:`.band`); or
+                         # four (0, 5) arrays: the skyline loops
 
     def arrays(self) -> tuple:
         return (*self.left, *self.right, self.n_left, self.n_separator, self.border_left,
-                self.left_row, self.border_right, self.right_row, self.separator, self.scale)
+                self.left_row, self.border_right, self.right_row, self.separator, self.scale,
+                *self.band)
+
+    @property
+    def banded(self) -> bool:
+        """The substitutions run on the dense rows of :mod:`.band`."""
+        return self.band[0].shape[0] == self.n_left and self.n_left > 0
 
 
 def _separator(top: np.ndarray) -> tuple[int, int]:
@@ -150,6 +160,10 @@ def twisted_factor(matrix) -> TwistedFactor:
     if n_right:
         unit_right, scale[reverse] = _unit_diagonal(*U_R[:3])
         U_R = (unit_right, *U_R[1:])
+    rows = [band.band_rows(*U_L[:3]), band.band_rows(*U_R[:3]) if n_right
+            else (np.zeros((0, band.BAND)),) * 2]
+    if any(r is None for r in rows):
+        rows = [(np.zeros((0, band.BAND)),) * 2] * 2
     nonzero_left = np.flatnonzero(np.any(B_L != 0.0, axis=1))
     nonzero_right = np.flatnonzero(np.any(B_R != 0.0, axis=1))
     left_row = int(nonzero_left[0]) if nonzero_left.size else m
@@ -158,12 +172,13 @@ def twisted_factor(matrix) -> TwistedFactor:
                          border_left=np.ascontiguousarray(B_L[left_row:]), left_row=left_row,
                          border_right=np.ascontiguousarray(B_R[right_row:]),
                          right_row=right_row, separator=np.ascontiguousarray(U_S),
-                         scale=scale)
+                         scale=scale, band=(*rows[0], *rows[1]))
 
 
 @njit(cache=True)
 def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
-                  border_left, left_row, border_right, right_row, separator, scale, b, x):
+                  border_left, left_row, border_right, right_row, separator, scale,
+                  band_left, band_left_back, band_right, band_right_back, b, x):
     """Write the solution of A x = b into `x` (shape (n,)), A factored by
     :func:`twisted_factor` (whose :meth:`TwistedFactor.arrays` are the first arguments); `b`
     is left unchanged. Dof ``n - 1 - k`` of A is dof ``k`` of the reversed right part.
@@ -175,6 +190,10 @@ def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
     last = uint64(n - 1)
     n_gl = lgroups.size - 1
     n_gr = rgroups.size - 1
+    banded = band_left.shape[0] == m and m > 0
+    if banded:                                             # Ũ^T (D y) = b, both parts
+        band.forward_pair(band_left, band_right, b, x)
+        n_gl = n_gr = 0
     for t in range(max(n_gl, n_gr)):                       # U^T y = b, both parts
         if t < n_gl:
             j = uint64(lgroups[t])
@@ -246,6 +265,9 @@ def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
         x[n - 1 - (right_row + r)] -= acc
     for i in range(n):                                     # Ũ x = D^{-1} y (S: scale 1)
         x[i] *= scale[i]
+    if banded:
+        band.backward_pair(band_left_back, band_right_back, x)
+        n_gl = n_gr = 0
     for t in range(max(n_gl, n_gr)):                       # Ũ x = D^{-1} y, both parts
         if t < n_gl:
             g = n_gl - 1 - t

@@ -49,6 +49,21 @@ def test_fit_recovers_known_foundation_values():
     assert fit.source == "fitted"
 
 
+def test_a_coupling_the_receptance_does_not_determine_is_dropped():
+    true = Foundation(mass=800.0, stiffness=4e8, damping=9e5, coupling_stiffness=0.0,
+                      coupling_damping=0.0)
+    target = lumped_receptance(TRACK, true, FIT_FREQUENCIES)
+    start = lysmer_foundation(TRACK, shear_modulus=1900 * 200**2, poisson_ratio=1 / 3,
+                              density=1900)
+    fit = fit_foundation(TRACK, FIT_FREQUENCIES, target, initial=start)
+    # no coupling in the target: the fit drops the one it cannot determine, exactly
+    assert fit.coupling_stiffness == 0.0 and fit.coupling_damping == 0.0
+    # the other values as in the exact case above: the optimiser's 1e-6
+    for name in ("mass", "stiffness", "damping"):
+        assert getattr(fit, name) == pytest.approx(getattr(true, name), rel=1e-6, abs=0)
+    assert fit.fitting_error < 1e-6
+
+
 @pytest.mark.slow
 def test_fit_to_the_site_reports_its_error():
     fit = foundation_for_site(TRACK, "homogeneous_halfspace")

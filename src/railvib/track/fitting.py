@@ -17,6 +17,15 @@ one-rail model represents),
 over log-parameters (``scipy.optimize.least_squares``); ε is the reported fitting error. The
 fit covers :data:`FIT_FREQUENCIES` (below 100 Hz, where the lumped model is valid).
 
+A coupling the receptance does not determine is dropped. If setting k_c = d_c = 0 (the other
+values as fitted) changes the lumped receptance by less than :data:`COUPLING_EFFECT` (relative,
+measured as ε), far below the accuracy of the 2.5D target (about 2e-2, its interface mesh),
+the foundation has no coupling and m_f, k_f, d_f are fitted again without it. On the default
+Brussels site the fit drives k_c towards its bound (a few hundred N/m against k_f ~ 1e8 N/m, a
+different value from run to run) and ε is the same without it to 1e-7. Without the coupling
+the track matrix has half its bandwidth, and the time loop runs on the band solve
+(:mod:`railvib.track.band`), about 20 % faster.
+
 Notation
 --------
 =====  ===================  ==========================================  =====
@@ -41,6 +50,9 @@ from railvib.track.support import Foundation, OneRailTrack, lysmer_foundation
 
 FIT_FREQUENCIES = np.geomspace(2.0, 100.0, 16)
 """Frequencies [Hz] of the fit: 16 per 1.7 decades up to the 100 Hz validity limit."""
+
+COUPLING_EFFECT = 1e-4
+"""Smallest relative change of the receptance that keeps a fitted coupling."""
 
 FIT_BAYS = 40
 """Sleeper bays of the finite track used for the lumped receptance (±15 m at 0.75 m)."""
@@ -88,17 +100,31 @@ def fit_foundation(track, frequency, receptance, *, initial: Foundation) -> Foun
     upper = x0 + 5.0
 
     def foundation(x, **extra):
-        return Foundation(**dict(zip(_NAMES, np.exp(x), strict=True)), **extra)
+        values = dict(zip(_NAMES, np.exp(x), strict=False))
+        if x.size == 3:                                    # the uncoupled foundation
+            values.update(coupling_stiffness=0.0, coupling_damping=0.0)
+        return Foundation(**values, **extra)
 
     def residual(x):
         misfit = (lumped_receptance(one_rail, foundation(x), frequency) - target) / np.abs(target)
         return np.concatenate([misfit.real, misfit.imag])
 
-    result = scipy.optimize.least_squares(residual, x0, bounds=(lower, upper), x_scale=1.0,
-                                          xtol=1e-10, ftol=1e-12, max_nfev=400)
-    fitted = lumped_receptance(one_rail, foundation(result.x), frequency)
-    error = float(np.sqrt(np.sum(np.abs(fitted - target) ** 2) / np.sum(np.abs(target) ** 2)))
-    return foundation(result.x, source="fitted", fitting_error=error)
+    def least_squares(x_start, low, high):
+        return scipy.optimize.least_squares(residual, x_start, bounds=(low, high), x_scale=1.0,
+                                            xtol=1e-10, ftol=1e-12, max_nfev=400).x
+
+    def relative(receptance, reference):
+        return float(np.sqrt(np.sum(np.abs(receptance - reference) ** 2)
+                             / np.sum(np.abs(target) ** 2)))
+
+    x = least_squares(x0, lower, upper)
+    coupled = lumped_receptance(one_rail, foundation(x), frequency)
+    without = lumped_receptance(one_rail, foundation(x[:3]), frequency)
+    if relative(without, coupled) < COUPLING_EFFECT:
+        x = least_squares(x[:3], lower[:3], upper[:3])
+        fitted = lumped_receptance(one_rail, foundation(x), frequency)
+        return foundation(x, source="fitted", fitting_error=relative(fitted, target))
+    return foundation(x, source="fitted", fitting_error=relative(coupled, target))
 
 
 def foundation_for_site(track, soil, *, frequency=FIT_FREQUENCIES) -> Foundation:

@@ -34,13 +34,18 @@ def test_lumped_receptance_on_a_rigid_base_matches_the_2p5d_model():
     assert abs(lumped) == pytest.approx(abs(continuous) * ratio, rel=1e-3, abs=0)
 
 
-def test_fit_recovers_known_foundation_values():
-    true = Foundation(mass=800.0, stiffness=4e8, damping=9e5, coupling_stiffness=1e8,
-                      coupling_damping=2e5)
+def _fit_to_lumped(true: Foundation) -> Foundation:
+    """The fit to the lumped receptance of `true` itself, from the Lysmer start."""
     target = lumped_receptance(TRACK, true, FIT_FREQUENCIES)
     start = lysmer_foundation(TRACK, shear_modulus=1900 * 200**2, poisson_ratio=1 / 3,
                               density=1900)
-    fit = fit_foundation(TRACK, FIT_FREQUENCIES, target, initial=start)
+    return fit_foundation(TRACK, FIT_FREQUENCIES, target, initial=start)
+
+
+def test_fit_recovers_known_foundation_values():
+    true = Foundation(mass=800.0, stiffness=4e8, damping=9e5, coupling_stiffness=1e8,
+                      coupling_damping=2e5)
+    fit = _fit_to_lumped(true)
     # the target is exactly representable: the optimiser's tolerances (1e-10 in the
     # log-parameters) leave 1e-8 relative in the values and the error
     for name in ("mass", "stiffness", "damping", "coupling_stiffness", "coupling_damping"):
@@ -52,10 +57,7 @@ def test_fit_recovers_known_foundation_values():
 def test_a_coupling_the_receptance_does_not_determine_is_dropped():
     true = Foundation(mass=800.0, stiffness=4e8, damping=9e5, coupling_stiffness=0.0,
                       coupling_damping=0.0)
-    target = lumped_receptance(TRACK, true, FIT_FREQUENCIES)
-    start = lysmer_foundation(TRACK, shear_modulus=1900 * 200**2, poisson_ratio=1 / 3,
-                              density=1900)
-    fit = fit_foundation(TRACK, FIT_FREQUENCIES, target, initial=start)
+    fit = _fit_to_lumped(true)
     # no coupling in the target: the fit drops the one it cannot determine, exactly
     assert fit.coupling_stiffness == 0.0 and fit.coupling_damping == 0.0
     # the other values as in the exact case above: the optimiser's 1e-6

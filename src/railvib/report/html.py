@@ -52,12 +52,12 @@ def build_report(dataset: xr.Dataset, directory: str | Path, *, figures: bool = 
         names = plottable(dataset)
         if "contact_force" in names and "dynamic_force" in names:
             names.remove("dynamic_force")       # the same curves less the static wheel load
+        named = []
         if paper_figures.has_indicators(dataset):
             names = [name for name in names if name not in paper_figures.SHOWN]
-        named = [(name, lambda n=name: figure_of(dataset[n])) for name in names]
-        if paper_figures.has_indicators(dataset):
             named = [("time_histories", lambda: paper_figures.time_histories(dataset)),
-                     ("band_spectra", lambda: paper_figures.band_spectra(dataset)), *named]
+                     ("band_spectra", lambda: paper_figures.band_spectra(dataset))]
+        named += [(name, lambda n=name: figure_of(dataset[n])) for name in names]
         named.append(("defects", lambda: defect_figure(dataset)))
         for name, draw in named:
             figure = draw()

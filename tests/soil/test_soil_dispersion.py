@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from disba import PhaseDispersion
-from scipy.optimize import brentq
 
 from railvib.soil import (
     Layer,
@@ -14,18 +12,7 @@ from railvib.soil import (
     halfspace_rayleigh_velocity,
     rayleigh_dispersion,
 )
-
-
-def _rayleigh_ratio(poisson):
-    """C_R/C_s from the Rayleigh equation (2 - x)^2 = 4 sqrt(1 - q x) sqrt(1 - x), x = (C/C_s)^2,
-    q = (C_s/C_p)^2 = (1 - 2 nu) / (2 (1 - nu)), solved by brentq on (0, 1)."""
-    q = (1 - 2 * poisson) / (2 * (1 - poisson))
-
-    def rayleigh(x):
-        return (2 - x) ** 2 - 4 * np.sqrt(1 - q * x) * np.sqrt(1 - x)
-
-    return np.sqrt(brentq(rayleigh, 1e-6, 1 - 1e-12, xtol=1e-15, rtol=1e-15))
-
+from railvib.validation.checks.references_soil import disba_phase_velocities, rayleigh_ratio
 
 POISSON = [-0.8, -0.3, 0.0, 0.25, 1 / 3, 0.45, 0.49]
 
@@ -37,7 +24,7 @@ def _cp(cs, poisson):
 @pytest.mark.parametrize("poisson", POISSON)
 def test_rayleigh_velocity_against_poissons_ratio(poisson):
     cs = 180.0
-    expected = _rayleigh_ratio(poisson) * cs
+    expected = rayleigh_ratio(poisson) * cs
     # both are root-finding results to ~1e-15; 1e-12 covers the cubic's conditioning
     assert halfspace_rayleigh_velocity(cs, _cp(cs, poisson)) == pytest.approx(
         expected, rel=1e-12, abs=0)
@@ -49,7 +36,7 @@ def test_rayleigh_velocity_against_poissons_ratio(poisson):
 
 def test_the_green_function_has_its_pole_at_the_rayleigh_wavenumber():
     cs, poisson, f = 150.0, 0.3, 20.0
-    k_r = 2 * np.pi * f / (_rayleigh_ratio(poisson) * cs)
+    k_r = 2 * np.pi * f / (rayleigh_ratio(poisson) * cs)
     soil = SoilProfile.homogeneous(cs, _cp(cs, poisson), 1800.0)
     eps = 1e-7 * k_r
     g = green_wavenumber(soil, k_r + np.array([-eps, eps]), f).zz
@@ -57,25 +44,6 @@ def test_the_green_function_has_its_pole_at_the_rayleigh_wavenumber():
     # a simple pole: G ~ c/(k - k_R) flips sign and is ~1e6 larger 1e-7 away than 0.1 away
     assert np.sign(g[0].real) == -np.sign(g[1].real)
     assert np.all(np.abs(g) > 1e5 * abs(far))
-
-
-def _disba(layers, frequency, n_modes):
-    """Phase velocities [m/s] from disba (Dunkin), NaN where disba finds no mode."""
-    # disba works in km, km/s, g/cm^3, periods in increasing order; its root search with
-    # dc = 1e-5 km/s returns mode 1 twice at 40 Hz for SOFT_OVER_STIFF, dc = 1e-4 does not
-    thickness = np.array([l.thickness if np.isfinite(l.thickness) else 0.0 for l in layers])
-    model = PhaseDispersion(thickness / 1e3,
-                            np.array([l.compression_wave_velocity for l in layers]) / 1e3,
-                            np.array([l.shear_wave_velocity for l in layers]) / 1e3,
-                            np.array([l.density for l in layers]) / 1e3,
-                            algorithm="dunkin", dc=1e-4)
-    period = np.sort(1.0 / frequency)
-    out = np.full((n_modes, frequency.size), np.nan)
-    for mode in range(n_modes):
-        curve = model(period, mode=mode, wave="rayleigh")
-        for p, v in zip(curve.period, curve.velocity, strict=True):
-            out[mode, np.argmin(np.abs(1.0 / frequency - p))] = v * 1e3
-    return out
 
 
 SOFT_OVER_STIFF = (Layer(4.0, 150.0, 320.0, 1800.0), Layer(np.inf, 400.0, 800.0, 2000.0))
@@ -88,7 +56,9 @@ LOW_VELOCITY_LAYER = (Layer(2.5, 260.0, 520.0, 1900.0), Layer(3.0, 120.0, 300.0,
 def test_layered_dispersion_matches_disba_dunkin(layers, n_modes):
     frequency = np.array([2.0, 6.0, 12.0, 25.0, 40.0, 70.0, 100.0])
     ours = rayleigh_dispersion(SoilProfile(layers), frequency, n_modes=n_modes)
-    ref = _disba(layers, frequency, n_modes)
+    # disba's root search with dc = 1e-5 km/s returns mode 1 twice at 40 Hz for
+    # SOFT_OVER_STIFF, the reference's dc = 1e-4 does not
+    ref = disba_phase_velocities(layers, frequency, n_modes)
     # the same modes exist (cut-offs agree) ...
     np.testing.assert_array_equal(np.isnan(ours), np.isnan(ref))
     # ... at the same velocities: disba refines its roots to ~1e-7 km/s = 1e-4 m/s

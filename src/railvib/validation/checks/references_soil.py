@@ -169,3 +169,25 @@ def layer_on_halfspace_flexibility(omega, thickness, *, modulus_layer, density_l
     impedance, base = modulus_layer * q, 1j * modulus_base * q_base
     c, s = np.cos(q * thickness), np.sin(q * thickness)
     return (impedance * c + base * s) / (impedance * (base * c - impedance * s))
+
+
+# --- Rayleigh dispersion of a layered halfspace: disba (Dunkin), an independent code ----------
+
+def disba_phase_velocities(layers, frequency, n_modes):
+    """Phase velocities [m/s], shape (n_modes, n_frequency), from disba (Dunkin), NaN where
+    disba finds no mode. disba works in km, km/s, g/cm³ and increasing periods; its root
+    search step dc = 1e-4 km/s separates the close modes of these profiles."""
+    from disba import PhaseDispersion
+
+    thickness = np.array([l.thickness if np.isfinite(l.thickness) else 0.0 for l in layers])
+    model = PhaseDispersion(thickness / 1e3,
+                            np.array([l.compression_wave_velocity for l in layers]) / 1e3,
+                            np.array([l.shear_wave_velocity for l in layers]) / 1e3,
+                            np.array([l.density for l in layers]) / 1e3,
+                            algorithm="dunkin", dc=1e-4)
+    out = np.full((n_modes, frequency.size), np.nan)
+    for mode in range(n_modes):
+        result = model(np.sort(1.0 / frequency), mode=mode, wave="rayleigh")
+        for period, velocity in zip(result.period, result.velocity, strict=True):
+            out[mode, np.argmin(np.abs(1.0 / frequency - period))] = 1e3 * velocity
+    return out

@@ -258,31 +258,11 @@ def far_field() -> CheckResult:
         "distances or a damped response (plus the O(β³ k r) ~ 1e-5 of the decay rate).")
 
 
-def _disba_velocities(layers, frequency, n_modes):
-    """Phase velocities [m/s], shape (n_modes, n_frequency), from disba (Dunkin), NaN where
-    disba finds no mode. disba works in km, km/s, g/cm³ and increasing periods; its root
-    search step dc = 1e-4 km/s separates the close modes of these profiles."""
-    from disba import PhaseDispersion
-
-    thickness = np.array([l.thickness if np.isfinite(l.thickness) else 0.0 for l in layers])
-    model = PhaseDispersion(thickness / 1e3,
-                            np.array([l.compression_wave_velocity for l in layers]) / 1e3,
-                            np.array([l.shear_wave_velocity for l in layers]) / 1e3,
-                            np.array([l.density for l in layers]) / 1e3,
-                            algorithm="dunkin", dc=1e-4)
-    out = np.full((n_modes, frequency.size), np.nan)
-    for mode in range(n_modes):
-        result = model(np.sort(1.0 / frequency), mode=mode, wave="rayleigh")
-        for period, velocity in zip(result.period, result.velocity, strict=True):
-            out[mode, np.argmin(np.abs(1.0 / frequency - period))] = 1e3 * velocity
-    return out
-
-
 def _dispersion(key, title, layers, n_modes, description) -> CheckResult:
     frequency = np.array([2.0, 4.0, 6.0, 9.0, 12.0, 18.0, 25.0, 32.0, 40.0, 55.0, 70.0, 85.0,
                           100.0])
     computed = rayleigh_dispersion(SoilProfile(layers), frequency, n_modes=n_modes)
-    reference = _disba_velocities(layers, frequency, n_modes)
+    reference = ref.disba_phase_velocities(layers, frequency, n_modes)
     both = ~np.isnan(computed) & ~np.isnan(reference)
     mismatched = int(np.sum(np.isnan(computed) != np.isnan(reference)))
     comparisons = [

@@ -3,19 +3,23 @@ routes), the far-field Rayleigh wave, and exact invariances."""
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 import pytest
-import scipy.special as sp
 from scipy.integrate import quad
 
 from railvib.soil import Layer, SoilProfile, halfspace_rayleigh_velocity, point_mobility
+from railvib.validation.checks.references_soil import (
+    PEKERIS_RAYLEIGH2,
+    lamb_harmonic_displacement,
+    pekeris_step,
+    rayleigh_far_field,
+)
 
 CS, RHO = 100.0, 2000.0
 MU = RHO * CS**2
 S3 = np.sqrt(3.0)
 POISSON_QUARTER = SoilProfile.homogeneous(CS, CS * S3, RHO)  # nu = 1/4: Cp = sqrt(3) Cs
+QUARTER = dict(shear_velocity=CS, poisson=0.25, shear_modulus=MU)
 
 
 def _displacement(soil, frequency, distance, **kw):
@@ -61,39 +65,6 @@ def test_deep_load_tends_to_kelvin_near_the_source():
 
 # --- Lamb's problem, harmonic vertical load: route 1, contour integral of the closed form ------
 
-def _lamb_contour(poisson, omega, r):
-    """w(r)/P = (1/2pi) int_C G(k) J0(kr) k dk with the closed-form halfspace G_zz (Lamb),
-    on an ellipse through the upper half-plane to 2.5 ks, then the real axis, with the static
-    term A/k = (1-nu)/(mu k) subtracted on the real tail and added back exactly; scipy quad."""
-    ks = omega / CS
-    kp2 = ks**2 * (1 - 2 * poisson) / (2 * (1 - poisson))
-    a = (1 - poisson) / MU
-
-    def green(k):
-        nu_p, nu_s = np.sqrt(k**2 - kp2 + 0j), np.sqrt(k**2 - ks**2 + 0j)
-        return -ks**2 * nu_p / (MU * ((2 * k**2 - ks**2) ** 2 - 4 * k**2 * nu_p * nu_s))
-
-    k_end, height = 2.5 * ks, min(0.4 * ks, 1.5 / r)
-
-    def on_ellipse(theta):
-        k = 0.5 * k_end * (1 - np.cos(theta)) + 1j * height * np.sin(theta)
-        dk = 0.5 * k_end * np.sin(theta) + 1j * height * np.cos(theta)
-        return green(k) * sp.jv(0, k * r) * k * dk
-
-    opts = dict(epsabs=0, epsrel=1e-12, limit=500)
-    part = (quad(lambda t: on_ellipse(t).real, 0, np.pi, **opts)[0]
-            + 1j * quad(lambda t: on_ellipse(t).imag, 0, np.pi, **opts)[0])
-    # real tail: G real beyond ks; the remainder k G - A decays as (ks/k)^2
-    # (the closed form loses (k/ks)^2 digits: at 200 ks, 4e4 eps; the truncated rest is
-    # ~(ks/K)^2 / sqrt(K r) < 1e-5 of the response)
-    edges = np.arange(k_end, 200 * ks, 20 * np.pi / r)
-    tail_opts = dict(epsabs=1e-10 * a / r, epsrel=1e-9, limit=500)  # scale: the static a/r
-    tail = sum(quad(lambda k: (k * green(k).real - a) * sp.j0(k * r), lo, hi, **tail_opts)[0]
-               for lo, hi in itertools.pairwise(edges))
-    head = quad(lambda k: sp.j0(k * r), 0, k_end, **opts)[0]
-    return (part + tail + a * (1 / r - head)) / (2 * np.pi)
-
-
 @pytest.mark.parametrize("poisson", [0.25, 0.4])
 def test_lamb_harmonic_against_the_contour_integral(poisson):
     cp = CS * np.sqrt(2 * (1 - poisson) / (1 - 2 * poisson))
@@ -101,43 +72,29 @@ def test_lamb_harmonic_against_the_contour_integral(poisson):
     r = 5.0
     f = np.array([1.6, 9.5, 28.0])  # omega r / Cs = 0.5, 3, 8.8
     ours = _displacement(soil, f, [r])[0]
-    ref = np.array([_lamb_contour(poisson, 2 * np.pi * fi, r) for fi in f])
+    ref = np.array([lamb_harmonic_displacement(2 * np.pi * fi, r, shear_velocity=CS,
+                                               poisson=poisson, shear_modulus=MU)
+                    for fi in f])
     # the documented default accuracy is ~1e-4 of the response; the reference is ~1e-8
     np.testing.assert_allclose(ours, ref, rtol=3e-4, atol=0)
 
 
 # --- Lamb's problem: route 2, Fourier transform of the Pekeris step response (nu = 1/4) -------
 
-GAMMA2 = (3 + S3) / 4          # (C_s / C_R)^2 for nu = 1/4
-A_PEK, B_PEK = 3 * S3 + 5, 3 * S3 - 5
-
-
-def _pekeris_step(tau):
-    """Surface vertical displacement x pi mu r / P under a downward step point load, nu = 1/4,
-    tau = Cs t / r (Pekeris 1955, z down: the late value is the Boussinesq 3/8)."""
-    tau = np.asarray(tau, float)
-    out = np.zeros_like(tau)
-    early = (tau > 1 / S3) & (tau < 1)
-    t = tau[early]
-    out[early] = (6 - np.sqrt(3 / (t**2 - 0.25)) - np.sqrt(A_PEK / (GAMMA2 - t**2))
-                  + np.sqrt(B_PEK / (t**2 - (3 - S3) / 4))) / 32
-    mid = (tau >= 1) & (tau < np.sqrt(GAMMA2))
-    out[mid] = (6 - np.sqrt(A_PEK / (GAMMA2 - tau[mid] ** 2))) / 16
-    out[tau > np.sqrt(GAMMA2)] = 6 / 16
-    return out
+A_PEK = 3 * S3 + 5
 
 
 def _pekeris_harmonic(big_omega):
     """pi mu r w/P for a harmonic load: i Omega int w_step(tau) e^{-i Omega tau} dtau, with the
     1/sqrt singularity at the Rayleigh arrival integrated by quad's algebraic weight."""
-    g = np.sqrt(GAMMA2)
+    g = np.sqrt(PEKERIS_RAYLEIGH2)
     opts = dict(epsabs=1e-13, epsrel=1e-12, limit=400)
 
     def cquad(fun, a, b, **kw):
         return (quad(lambda t: fun(t).real, a, b, **opts, **kw)[0]
                 + 1j * quad(lambda t: fun(t).imag, a, b, **opts, **kw)[0])
 
-    early = cquad(lambda t: _pekeris_step(np.array([t]))[0] * np.exp(-1j * big_omega * t),
+    early = cquad(lambda t: pekeris_step(np.array([t]))[0] * np.exp(-1j * big_omega * t),
                   1 / S3, 1.0)
     smooth = 6 / 16 * (np.exp(-1j * big_omega * g) - np.exp(-1j * big_omega)) / (
         -1j * big_omega)
@@ -148,10 +105,10 @@ def _pekeris_harmonic(big_omega):
 
 def test_pekeris_step_response_tends_to_boussinesq():
     # the closed form itself: continuous at tau = 1, zero at the P arrival, 3/8 at the end
-    assert _pekeris_step(np.array([1 - 1e-12]))[0] == pytest.approx(
-        _pekeris_step(np.array([1.0]))[0], rel=1e-9, abs=0)
-    assert abs(_pekeris_step(np.array([1 / S3 + 1e-13]))[0]) < 1e-5
-    assert _pekeris_step(np.array([5.0]))[0] == pytest.approx(3 / 8 * 1, rel=1e-15)
+    assert pekeris_step(np.array([1 - 1e-12]))[0] == pytest.approx(
+        pekeris_step(np.array([1.0]))[0], rel=1e-9, abs=0)
+    assert abs(pekeris_step(np.array([1 / S3 + 1e-13]))[0]) < 1e-5
+    assert pekeris_step(np.array([5.0]))[0] == pytest.approx(3 / 8 * 1, rel=1e-15)
 
 
 @pytest.mark.parametrize(("accuracy", "rtol"), [(1.0, 3e-4), (4.0, 2e-5)])
@@ -166,31 +123,12 @@ def test_lamb_harmonic_against_the_pekeris_step_response(accuracy, rtol):
 
 # --- far field: the Rayleigh pole ----------------------------------------------------------
 
-def _rayleigh_far_field(omega, r, damping=0.0):
-    """w_R = -(i/2) k_R H0^(2)(k_R r) Res G_zz(k_R) for nu = 1/4, closing the H0^(2) half of
-    the Hankel integral in the lower half-plane; with equal hysteretic damping every
-    wavenumber is divided by sqrt(1 + 2 i beta)."""
-    s = np.sqrt(1 + 2j * damping)
-    mu = MU * (1 + 2j * damping)
-    ks = omega / (CS * s)
-    kp = ks / S3
-    k_r = ks * np.sqrt(GAMMA2)
-
-    def rayleigh(k):
-        return (2 * k**2 - ks**2) ** 2 - 4 * k**2 * np.sqrt(k**2 - kp**2) * np.sqrt(k**2 - ks**2)
-
-    eps = 1e-6 * k_r  # derivative by a centred difference, error ~eps^2 = 1e-12
-    slope = (rayleigh(k_r + eps) - rayleigh(k_r - eps)) / (2 * eps)
-    residue = -ks**2 * np.sqrt(k_r**2 - kp**2) / (mu * slope)
-    return -0.5j * k_r * sp.hankel2(0, k_r * r) * residue
-
-
 def test_far_field_is_the_rayleigh_wave_with_sqrt_r_decay():
     f = 50.0
     omega = 2 * np.pi * f
     r = np.array([240.0, 480.0, 960.0])  # ks r = 750 to 3000
     ours = _displacement(POISSON_QUARTER, f, r)[:, 0]
-    ref = _rayleigh_far_field(omega, r)
+    ref = rayleigh_far_field(omega, r, **QUARTER)
     # what is left is the body waves, relative to the Rayleigh wave as (ks r)^-3/2, oscillating
     # with distance: on a dense grid its envelope is 1.9e-3 at 127 m (so a test nearer than
     # ~200 m would pass or fail by where its points fall), 7e-4 at 240 m, 1e-4 at 960 m (the
@@ -212,7 +150,8 @@ def test_damping_decays_the_rayleigh_wave_as_exp_minus_beta_omega_r_over_cr():
     # left: the body waves (6e-4 at 240 m undamped, damped less than the Rayleigh wave) and
     # the O(beta^3 k r) ~ 1e-5 correction of the decay rate; measured 4e-4 and 8e-4
     np.testing.assert_allclose(np.abs(ours / ours[0]), expected, rtol=1.5e-3, atol=0)
-    np.testing.assert_allclose(ours, _rayleigh_far_field(omega, r, beta), rtol=1.5e-3, atol=0)
+    expected = rayleigh_far_field(omega, r, **QUARTER, damping=beta)
+    np.testing.assert_allclose(ours, expected, rtol=1.5e-3, atol=0)
 
 
 # --- layered profiles: convergence, reciprocity, splitting ----------------------------------

@@ -1,5 +1,6 @@
 """Static rail deflection of the FE track against the exact infinite beam on discrete elastic
-supports (transfer matrices of one periodic cell and its decaying Bloch waves)."""
+supports (transfer matrices of one periodic cell and its decaying Bloch waves, in the dynamics
+references of the validation checks)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import numpy as np
 import pytest
 
 from railvib.track import Foundation, OneRailTrack, assemble_track
+from railvib.validation.checks.references_dynamics import discrete_support_deflection
 
 EI, MASS, SPACING = 4.935e6, 54.8, 0.75
 K_PAD, K_BALLAST_HALF, K_FOUNDATION = 150e6, 60e6, 300e6     # foundation per whole sleeper
@@ -25,39 +27,12 @@ def support_stiffness():
     return 1.0 / (1 / K_PAD + 1 / K_BALLAST_HALF + 1 / (K_FOUNDATION / 2))
 
 
-def field(length):
-    """Transfer matrix of the state (w, w', w'', w''') along an unloaded beam."""
-    L = length
-    return np.array([[1, L, L**2 / 2, L**3 / 6], [0, 1, L, L**2 / 2], [0, 0, 1, L],
-                     [0, 0, 0, 1.0]])
-
-
-def spring(k):
-    """Point transfer matrix of a spring support: EI w''' jumps by -k w."""
-    P = np.eye(4)
-    P[3, 0] = -k / EI
-    return P
-
-
 def exact_deflection(points, *, force, offset, k):
-    """w(x) [m] at `points` >= 0 [m] from a load at distance `offset` after a support."""
-    d = SPACING
-    cell = field(offset) @ spring(k) @ field(d - offset)
-    lam, vec = np.linalg.eig(cell)
-    decaying, growing = np.abs(lam) < 1, np.abs(lam) > 1
-    jump = np.array([0, 0, 0, force / EI])
-    coef = np.linalg.solve(np.hstack([vec[:, decaying], -vec[:, growing]]), jump)
-    state0 = vec[:, decaying] @ coef[:2]
-    out = []
-    for x in points:
-        n, local = divmod(x, d)
-        s = np.linalg.matrix_power(cell, int(n)) @ state0
-        if local <= d - offset:
-            s = field(local) @ s
-        else:
-            s = field(local - (d - offset)) @ spring(k) @ field(d - offset) @ s
-        out.append(s[0].real)
-    return np.array(out)
+    """w(x) [m] at `points` >= 0 [m] from a load at distance `offset` after a support, on
+    supports of stiffness `k` [N/m] (the reference of the validation checks)."""
+    return discrete_support_deflection(points, force=force, offset=offset,
+                                       bending_stiffness=EI, spacing=SPACING,
+                                       support_stiffness=k)
 
 
 @pytest.mark.parametrize("offset", [0.0, SPACING / 2], ids=["above_sleeper", "midspan"])

@@ -34,10 +34,10 @@ def figure_of(variable: xr.DataArray):
     axis = next(a for a in AXES if a in variable.dims)
     panels = [variable.isel(component=i) for i in range(variable.sizes["component"])] \
         if "component" in variable.dims else [variable]
-    drawn = [panel for panel in panels if not _blank(panel)] or panels[:1]
-    blank = [str(panel["component"].values) for panel in panels
-             if "component" in panel.coords and not any(panel is d for d in drawn)]
-    panels = drawn
+    empty = [_blank(panel) for panel in panels]
+    empty[0] = empty[0] and not all(empty)                # an empty variable: one empty panel
+    blank = [str(p["component"].values) for p, e in zip(panels, empty, strict=True) if e]
+    panels = [p for p, e in zip(panels, empty, strict=True) if not e]
     fig, axes = column_figure(len(panels), width=7.0, panel_height=1.6 if len(panels) > 1
                               else 2.6, gap=0.2)
     for ax, panel in zip(axes[:, 0], panels, strict=True):

@@ -41,7 +41,7 @@ _EXPORTS = {
 }
 
 _SUBPACKAGES = ("scenario", "soil", "track_soil", "vehicle", "track", "contact", "dynamics",
-                "propagation", "indicators", "assessment", "pipeline", "io", "cache", "report",
+                "propagation", "indicators", "pipeline", "io", "cache", "report",
                 "conventions", "errors")
 
 __all__ = ["__version__", *_EXPORTS]

@@ -301,7 +301,7 @@ def mobility(
     load, or with --track the track/soil transfer mobilities and the track receptance: a table,
     and with -o the CSV, netCDF and a plot of |mobility| against frequency."""
     from railvib.io import write_bytes_atomic, write_results, write_summary_csv
-    from railvib.mobilities import parse_values, soil_point_mobility_dataset
+    from railvib.pipeline.soil_mobilities import parse_values, soil_point_mobility_dataset
     from railvib.report.figures import figure_of, png_bytes
 
     profile = _soil_model(soil)

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import xarray as xr
 
-from railvib.run_warnings import contact_loss_warnings, run_warnings
+from railvib.pipeline.warnings import contact_loss_warnings, run_warnings
 from railvib.soil import Layer, SoilProfile
 
 SPEED = 10.0  # [m/s]

@@ -24,6 +24,28 @@ def write_summary_csv(rows: Iterable[Mapping[str, object]], path: str | Path) ->
     return write_text_atomic(path, buffer.getvalue())
 
 
+def summary_rows(dataset) -> list[dict[str, object]]:
+    """One row per receiver (and component) with every scalar indicator of the dataset: the
+    variables whose dimensions are ``(receiver,)`` or ``(receiver, component)``."""
+    names = [n for n, v in dataset.data_vars.items()
+             if v.dims in (("receiver",), ("receiver", "component"))]
+    if not names or "receiver" not in dataset.dims:
+        return []
+    components = dataset["component"].values if "component" in dataset.coords else [None]
+    rows = []
+    for i, receiver in enumerate(dataset["receiver"].values):
+        for j, component in enumerate(components):
+            row: dict[str, object] = {"receiver": str(receiver)}
+            if component is not None:
+                row["component"] = str(component)
+            for name in names:
+                variable = dataset[name]
+                value = variable.values[i] if variable.dims == ("receiver",) else variable.values[i, j]
+                row[f"{name} [{variable.attrs['units']}]"] = float(value)
+            rows.append(row)
+    return rows
+
+
 def read_summary_csv(path: str | Path) -> list[dict[str, str]]:
     """The rows of a summary CSV as dicts of strings."""
     with open(path, newline="", encoding="utf-8") as stream:

@@ -120,7 +120,7 @@ def _standards_table(dataset: xr.Dataset) -> str:
 
 
 def _indicator_table(dataset: xr.Dataset) -> str:
-    from railvib.pipeline import summary_rows
+    from railvib.io import summary_rows
 
     rows = summary_rows(dataset)
     if not rows:

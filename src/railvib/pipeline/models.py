@@ -1,0 +1,61 @@
+"""Step ``models``: the kernel objects of a scenario (SI, frozen), built once at the boundary.
+
+Every later step takes these objects, never the scenario's sections or the preset library.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from railvib.errors import InputError
+from railvib.scenario import Scenario
+from railvib.scenario.defects import defect_location
+
+
+@dataclass
+class Models:
+    """The kernel objects of a scenario."""
+
+    soil: Any
+    track: Any
+    vehicle: Any
+    defects: list
+    foundation: Any = None
+    source_position: float = 0.0
+    notes: list[str] = field(default_factory=list)
+
+
+def build_models(scenario: Scenario, *, base_directory: str | Path | None = None) -> Models:
+    """The kernel objects of `scenario`; physics errors found here are :class:`InputError`."""
+    from railvib import contact, dynamics
+    from railvib.track import Foundation
+
+    soil = scenario.soil.to_model()
+    track = scenario.track.to_model()
+    vehicle = scenario.vehicle.to_model(base_directory=base_directory)
+    defects = []
+    for section in scenario.defect:
+        values = section.model_dump()
+        if values.get("file") is not None and base_directory is not None:
+            values["file"] = str(Path(base_directory) / values["file"])
+        defects.append(contact.from_scenario(values))
+    foundation = None
+    if scenario.track.foundation is not None:
+        foundation = Foundation(**scenario.track.foundation.model_dump(), source="given")
+    analysis = scenario.analysis
+    if analysis.time_step is not None:
+        limit = dynamics.maximum_time_step(vehicle, track, defects, analysis.speed)
+        if analysis.time_step > limit:
+            raise InputError("analysis.time_step", analysis.time_step,
+                             f"must be <= {limit:.3g} s for this contact stiffness, wheel load "
+                             "and defect (40 steps per contact period and per defect crossing)",
+                             unit="s")
+    located = [y for y in map(defect_location, scenario.defect) if y is not None]
+    notes = []
+    if len(set(located)) > 1:
+        notes.append(f"fixed source: all wheel forces act at the first defect, y = {located[0]:g} m")
+    return Models(soil=soil, track=track, vehicle=vehicle, defects=defects,
+                  foundation=foundation, source_position=located[0] if located else 0.0,
+                  notes=notes)

@@ -1,0 +1,29 @@
+"""Step ``outputs``: ``results.nc``, ``summary.csv``, the figures and ``report.html``, each
+written atomically (:mod:`railvib.io`), only after every computing step has succeeded."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from railvib.scenario import Scenario
+
+
+def write_outputs(scenario: Scenario, dataset, output_directory: str | Path, *,
+                  cache_keys: dict[str, str] | None = None) -> Path:
+    """Write ``results.nc``, ``summary.csv`` and (as the scenario asks) the figures and
+    ``report.html`` of `dataset` into `output_directory`; returns the path of results.nc."""
+    from railvib.io import summary_rows, write_results, write_summary_csv
+    from railvib.report import build_report
+
+    directory = Path(output_directory)
+    if not scenario.output.time_histories:
+        dataset = dataset.drop_vars([n for n, v in dataset.data_vars.items() if "time" in v.dims])
+    path = write_results(dataset, directory / "results.nc", scenario_json=scenario.to_json(),
+                         cache_keys=cache_keys)
+    rows = summary_rows(dataset)
+    if rows:
+        write_summary_csv(rows, directory / "summary.csv")
+    if scenario.output.report or scenario.output.figures:
+        build_report(dataset.assign_attrs(scenario=scenario.to_json()), directory,
+                     figures=scenario.output.figures)
+    return path

@@ -15,13 +15,15 @@ LONG_RUN_IN = 20.0
 def run() -> list[dict]:
     from railvib.contact import StepUp
     from railvib.dynamics import simulate
+    from railvib.validation.checks.references_dynamics import preset_passage_track
     from railvib.vehicle import preset
 
     vehicle = preset("t2000")
     defects = [StepUp(height=0.002, position=0.0)]
+    track, foundation = preset_passage_track()   # default track, Lysmer foundation estimate
 
     def passage(**options):
-        return simulate(vehicle, None, defects, 30 / 3.6, **options)
+        return simulate(vehicle, track, defects, 30 / 3.6, foundation=foundation, **options)
 
     def describe(ds):
         n_step = ds.sizes["time"] - 1

@@ -17,6 +17,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 from _timing import measure
 from railvib.cache import Cache
+from railvib.pipeline.mobilities import transfer_mobilities
 from railvib.scenario import preset_values
 from railvib.soil.layers import SoilProfile
 from railvib.track_soil import (
@@ -68,7 +69,7 @@ def run() -> list[dict]:
     size = f"{RECEIVERS.shape[0]} receivers x {FREQUENCY.size} frequencies, 3 layers"
     n_values = RECEIVERS.shape[0] * FREQUENCY.size
     # warm up (numba compilation) on a small case
-    transfer_mobility_dataset(track, soil, FREQUENCY[:3], RECEIVERS[:2], cache=False)
+    transfer_mobility_dataset(track, soil, FREQUENCY[:3], RECEIVERS[:2])
     rows = []
     with tempfile.TemporaryDirectory() as folder:
         cache = Cache(folder)
@@ -84,7 +85,7 @@ def run() -> list[dict]:
         stages.wrap(coupled, "radiated_field", "radiated field (k_x integrals at receivers)")
         start = time.perf_counter()
         try:
-            data = transfer_mobility_dataset(track, soil, FREQUENCY, RECEIVERS, cache=cache)
+            data = transfer_mobilities(track, soil, FREQUENCY, RECEIVERS, cache=cache)
         finally:
             stages.restore()
         total = time.perf_counter() - start
@@ -98,8 +99,8 @@ def run() -> list[dict]:
         rows.append({"stage": "  k_y integration (adaptive panels, bookkeeping, cache write)",
                      "size": size, "wall_s": total - accounted, "throughput": None, "unit": "",
                      "peak_mb": None})
-        wall, peak, _ = measure(lambda: transfer_mobility_dataset(track, soil, FREQUENCY,
-                                                                  RECEIVERS, cache=cache),
+        wall, peak, _ = measure(lambda: transfer_mobilities(track, soil, FREQUENCY, RECEIVERS,
+                                                            cache=cache),
                                 repeat=3)
         rows.append({"stage": "transfer mobilities, from the cache", "size": size,
                      "wall_s": wall, "throughput": n_values / wall, "unit": "mobilities/s",
@@ -108,8 +109,7 @@ def run() -> list[dict]:
                  "wall_s": 0.0, "throughput": float(data.attrs["ky_relative_error"]),
                  "unit": "relative error", "peak_mb": None})
     # peak memory of the whole computation (a traced run: tracemalloc slows it a little)
-    _, peak, _ = measure(lambda: transfer_mobility_dataset(track, soil, FREQUENCY, RECEIVERS,
-                                                           cache=False), repeat=0)
+    _, peak, _ = measure(lambda: transfer_mobility_dataset(track, soil, FREQUENCY, RECEIVERS), repeat=0)
     rows.append({"stage": "peak memory, empty cache (traced run)", "size": size,
                  "wall_s": 0.0, "throughput": None, "unit": "", "peak_mb": peak})
     # the moving source's wavenumber-domain mobilities
@@ -117,7 +117,7 @@ def run() -> list[dict]:
     few = FREQUENCY[::10]
     receivers_xz = RECEIVERS[:, [0, 2]]
     wall, peak, _ = measure(lambda: transfer_mobility_wavenumber(
-        track, soil, few, receivers_xz, wavenumber, cache=False), repeat=1)
+        track, soil, few, receivers_xz, wavenumber), repeat=1)
     n_pairs = wavenumber.size * few.size
     rows.append({"stage": "wavenumber-domain mobilities (moving source)",
                  "size": f"{RECEIVERS.shape[0]} receivers x {wavenumber.size} k_y x "

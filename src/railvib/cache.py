@@ -22,6 +22,7 @@ import hashlib
 import json
 import os
 import shutil
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -138,3 +139,19 @@ class Cache:
                 elif path.is_dir():
                     shutil.rmtree(path, ignore_errors=True)
         return n
+
+
+def cached(kind: str, inputs: Any, compute: Callable[[], Any], *,
+           cache: Cache | None = None) -> Any:
+    """The dataset of `kind` for `inputs` (see :func:`cache_key`): read from `cache` (default:
+    the user cache) when it holds it, else ``compute()``, stored, and returned. The key is in
+    the dataset's ``cache_key`` attribute either way."""
+    store = cache if cache is not None else Cache()
+    key = cache_key(kind, inputs)
+    hit = store.get(key)
+    if hit is not None:
+        return hit
+    data = compute()
+    data.attrs["cache_key"] = key
+    store.put(key, data)
+    return data

@@ -8,12 +8,15 @@ import numpy as np
 from railvib.contact import StepUp
 from railvib.dynamics import compliance, simulate
 from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
+from railvib.validation.checks.references_dynamics import preset_passage_track
 from railvib.vehicle import preset
+
+TRACK, FOUNDATION = preset_passage_track()   # the default track, Lysmer foundation estimate
 
 
 def test_windows_hold_the_inverse_and_drop_only_round_off():
     foundation = Foundation(mass=400.0, stiffness=3e8, damping=1e6, coupling_stiffness=5e7)
-    model = assemble_track(OneRailTrack.from_track(None), foundation, y_start=0.0,
+    model = assemble_track(OneRailTrack.from_track(TRACK), foundation, y_start=0.0,
                            n_sleeper=30, elements_per_bay=4)
     dt = 2.5e-5
     A = model.stiffness + 2 / dt * model.damping + 4 / dt**2 * model.mass
@@ -44,8 +47,8 @@ def test_windows_hold_the_inverse_and_drop_only_round_off():
 
 def test_a_passage_with_windows_gives_the_forces_of_the_full_rows(monkeypatch):
     def run():
-        return simulate(preset("single_wheel"), None, [StepUp(height=0.002, position=0.0)],
-                        30 / 3.6, track_start=-0.3, track_end=0.2)
+        return simulate(preset("single_wheel"), TRACK, [StepUp(height=0.002, position=0.0)],
+                        30 / 3.6, foundation=FOUNDATION, track_start=-0.3, track_end=0.2)
 
     windowed = run()
     monkeypatch.setattr(compliance, "WINDOW_TOLERANCE", 0.0)   # keep every nonzero entry

@@ -8,22 +8,26 @@ import pytest
 
 from railvib.contact import StepDown, StepUp
 from railvib.dynamics import maximum_time_step, simulate
+from railvib.validation.checks.references_dynamics import preset_passage_track
 from railvib.vehicle import preset
+
+TRACK, FOUNDATION = preset_passage_track()   # the default track, Lysmer foundation estimate
 
 SPEED = 30 / 3.6
 
 
 def peaks(defect, dt0, n):
     wheel = preset("single_wheel")
-    return np.array([float(simulate(wheel, None, [defect], SPEED, time_step=dt0 / 2**k,
-                                    track_start=-0.6, track_end=0.3).contact_force.max())
+    return np.array([float(simulate(wheel, TRACK, [defect], SPEED, foundation=FOUNDATION,
+                                    time_step=dt0 / 2**k, track_start=-0.6,
+                                    track_end=0.3).contact_force.max())
                      for k in range(n)])
 
 
 @pytest.mark.slow
 def test_second_order_convergence_over_a_step_down():
     defect = StepDown(height=0.002, position=0.0)
-    dt0 = maximum_time_step(preset("single_wheel"), None, [defect], SPEED)
+    dt0 = maximum_time_step(preset("single_wheel"), TRACK, [defect], SPEED)
     p = peaks(defect, dt0, 4)
     change = np.abs(np.diff(p))
     assert change[0] < 0.01 * p[0]                       # the issue's criterion
@@ -35,7 +39,7 @@ def test_second_order_convergence_over_a_step_down():
 
 def test_halving_the_default_step_changes_the_peak_by_under_one_percent():
     defect = StepUp(height=0.002, position=0.0)
-    dt0 = maximum_time_step(preset("single_wheel"), None, [defect], SPEED)
+    dt0 = maximum_time_step(preset("single_wheel"), TRACK, [defect], SPEED)
     p = peaks(defect, dt0, 2)
     assert abs(p[1] - p[0]) < 0.01 * p[1]
 
@@ -45,9 +49,10 @@ def test_rail_mesh_is_converged_at_the_default_density():
     one 2.4 times finer: the peak force of a step up moves by less than 0.1 %."""
     wheel = preset("single_wheel")
     defect = StepUp(height=0.002, position=0.0)
-    default = simulate(wheel, None, [defect], SPEED, track_start=-0.6, track_end=0.3)
-    fine = simulate(wheel, None, [defect], SPEED, track_start=-0.6, track_end=0.3,
-                    n_elements_per_bay=12)
+    default = simulate(wheel, TRACK, [defect], SPEED, foundation=FOUNDATION, track_start=-0.6,
+                       track_end=0.3)
+    fine = simulate(wheel, TRACK, [defect], SPEED, foundation=FOUNDATION, track_start=-0.6,
+                    track_end=0.3, n_elements_per_bay=12)
     assert default.attrs["elements_per_bay"] == 5
     # measured 6e-4 (5 per bay) and 3e-6 (8 per bay) against 12 per bay
     assert float(default.contact_force.max()) == pytest.approx(
@@ -58,6 +63,6 @@ def test_bad_speed_is_an_input_error():
     from railvib.errors import InputError
 
     with pytest.raises(InputError, match=r"analysis\.speed"):
-        maximum_time_step(preset("single_wheel"), None, [], 0.0)
+        maximum_time_step(preset("single_wheel"), TRACK, [], 0.0)
     with pytest.raises(InputError, match=r"analysis\.speed"):
-        simulate(preset("single_wheel"), None, [], -1.0)
+        simulate(preset("single_wheel"), TRACK, [], -1.0, foundation=FOUNDATION)

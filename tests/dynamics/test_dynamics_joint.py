@@ -11,7 +11,10 @@ import scipy.integrate
 from railvib.contact import Joint, hertz_constant, irregularities
 from railvib.dynamics import simulate
 from railvib.dynamics.rigid import rigid_rail_passage
+from railvib.validation.checks.references_dynamics import preset_passage_track
 from railvib.vehicle import preset
+
+TRACK, FOUNDATION = preset_passage_track()   # the default track, Lysmer foundation estimate
 
 SPEED = 30 / 3.6
 ALPHA = 0.01                                            # dip angle of each rail end [rad]
@@ -64,7 +67,8 @@ def jenkins_p2(*, static_load, unsprung_mass, track_mass, track_stiffness, track
 @pytest.mark.slow
 def test_full_model_p2_within_the_jenkins_range():
     wheel = preset("single_wheel")
-    ds = simulate(wheel, None, [JOINT], SPEED, track_start=-0.8, track_end=0.6)
+    ds = simulate(wheel, TRACK, [JOINT], SPEED, foundation=FOUNDATION, track_start=-0.8,
+                  track_end=0.6)
     t, f = ds.time.values, ds.contact_force[0].values
     P0 = float(ds.static_wheel_load[0])
     Kt = P0 / float(ds.rail_displacement[0, 0])          # static track stiffness under a wheel

@@ -11,7 +11,10 @@ import pytest
 
 from railvib.contact import StepDown, StepUp, WheelFlat
 from railvib.dynamics import maximum_time_step, simulate
+from railvib.validation.checks.references_dynamics import preset_passage_track
 from railvib.vehicle import preset
+
+TRACK, FOUNDATION = preset_passage_track()   # the default track, Lysmer foundation estimate
 
 SPEED = 30 / 3.6
 
@@ -23,8 +26,8 @@ def wheel():
 
 @functools.cache
 def passage(defect, time_step=None, track_end=0.6):
-    return simulate(wheel(), None, [defect], SPEED, time_step=time_step, track_start=-0.6,
-                    track_end=track_end)
+    return simulate(wheel(), TRACK, [defect], SPEED, foundation=FOUNDATION, time_step=time_step,
+                    track_start=-0.6, track_end=track_end)
 
 
 def arrival(ds, y):
@@ -103,4 +106,4 @@ def test_result_is_labelled():
         assert key in ds.attrs
     assert ds.attrs["newton_failures"] == 0
     assert ds.attrs["time_step"] == pytest.approx(
-        maximum_time_step(wheel(), None, [StepDown(height=0.002)], SPEED), rel=1e-12)
+        maximum_time_step(wheel(), TRACK, [StepDown(height=0.002)], SPEED), rel=1e-12)

@@ -7,23 +7,24 @@ import numpy as np
 import pytest
 
 from railvib.dynamics import simulate
+from railvib.track import Foundation, OneRailTrack
 from railvib.vehicle import preset
 
 EI, MASS = 4.935e6, 54.8
 SPACING = 0.05
 K_PAD, K_BALLAST = 120e6, 240e6                  # per rail seat / per whole sleeper
-FOUNDATION = {"mass": 2.0, "stiffness": 2e12, "damping": 0.0, "coupling_stiffness": 0.0,
-              "coupling_damping": 0.0}           # a stiff base: the support is pad + ballast
-TRACK = {"type": "ballasted", "rail_bending_stiffness": EI, "rail_mass_per_length": MASS,
-         "rail_loss_factor": 0.01, "pad_stiffness": K_PAD, "pad_damping": 2e3,
-         "sleeper_mass": 2.0, "sleeper_spacing": SPACING, "ballast_stiffness": K_BALLAST,
-         "ballast_damping": 4e3, "ballast_mass": 0.0, "rail_crown_radius": 0.3}
+FOUNDATION = Foundation(mass=2.0, stiffness=2e12, damping=0.0)  # a stiff base: pad + ballast
+# one rail's share: half the sleeper and half the ballast (given per whole sleeper)
+TRACK = OneRailTrack(rail_bending_stiffness=EI, rail_mass_per_length=MASS, rail_loss_factor=0.01,
+                     pad_stiffness=K_PAD, pad_damping=2e3, sleeper_mass=2.0 / 2,
+                     ballast_stiffness=K_BALLAST / 2, ballast_damping=4e3 / 2, ballast_mass=0.0,
+                     sleeper_spacing=SPACING, rail_crown_radius=0.3, hertz_constant=None)
 SPEED = 20.0
 
 
 def support_stiffness():
     """One rail seat: pad, half the ballast and half the (stiff) base in series [N/m]."""
-    return 1 / (1 / K_PAD + 2 / K_BALLAST + 2 / FOUNDATION["stiffness"])
+    return 1 / (1 / K_PAD + 2 / K_BALLAST + 2 / FOUNDATION.stiffness)
 
 
 def winkler_deflection(xi, *, force, k, speed=SPEED):

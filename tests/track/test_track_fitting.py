@@ -8,26 +8,27 @@ import numpy as np
 import pytest
 from test_track_static import exact_deflection
 
-from railvib.scenario import preset_values
-from railvib.track import Foundation, fit_foundation, foundation_for_site, lumped_receptance
+from railvib.pipeline import site_foundation
+from railvib.scenario import soil_preset, track_preset
+from railvib.track import Foundation, fit_foundation, lumped_receptance
 from railvib.track.fitting import FIT_FREQUENCIES
 from railvib.track.support import lysmer_foundation
 
-TRACK = preset_values("track", "ballasted_tram_54e1")
+TRACK = track_preset("ballasted_tram_54e1")
+HALFSPACE = soil_preset("homogeneous_halfspace")
 
 
 def test_lumped_receptance_on_a_rigid_base_matches_the_2p5d_model():
-    from railvib.track_soil import track_from_values, track_receptance
+    from railvib.track_soil import track_receptance
 
     frequency = np.array([2.0])
     rigid = Foundation(mass=1.0, stiffness=1e14, damping=0.0)
     lumped = lumped_receptance(TRACK, rigid, frequency)[0]
-    continuous = track_receptance(track_from_values(TRACK), None, frequency, load="both_rails",
-                                  cache=False)[0]
+    continuous = track_receptance(TRACK, None, frequency, load="both_rails")[0]
     # the 2.5D model smears the pads along the rail; the lumped one has them discrete. Their
     # static ratio is that of the exact discrete-support beam to the Winkler beam, 0.9906 here
-    k = 1 / (1 / TRACK["pad_stiffness"] + 2 / TRACK["ballast_stiffness"])
-    d, EI = TRACK["sleeper_spacing"], TRACK["rail_bending_stiffness"]
+    k = 1 / (1 / TRACK.pad_stiffness + 2 / TRACK.ballast_stiffness)
+    d, EI = TRACK.sleeper_spacing, TRACK.rail_bending_stiffness
     beta = (k / d / (4 * EI)) ** 0.25
     ratio = exact_deflection([0.0], force=1.0, offset=0.0, k=k)[0] / (beta / (2 * k / d))
     # at 2 Hz both are static to 3e-4 (the first resonance is near 100 Hz): 1e-3
@@ -37,8 +38,7 @@ def test_lumped_receptance_on_a_rigid_base_matches_the_2p5d_model():
 def _fit_to_lumped(true: Foundation) -> Foundation:
     """The fit to the lumped receptance of `true` itself, from the Lysmer start."""
     target = lumped_receptance(TRACK, true, FIT_FREQUENCIES)
-    start = lysmer_foundation(TRACK, shear_modulus=1900 * 200**2, poisson_ratio=1 / 3,
-                              density=1900)
+    start = lysmer_foundation(TRACK, HALFSPACE.layers[0])   # G = 1900 x 200^2 Pa, nu = 1/3
     return fit_foundation(TRACK, FIT_FREQUENCIES, target, initial=start)
 
 
@@ -68,7 +68,7 @@ def test_a_coupling_the_receptance_does_not_determine_is_dropped():
 
 @pytest.mark.slow
 def test_fit_to_the_site_reports_its_error():
-    fit = foundation_for_site(TRACK, "homogeneous_halfspace")
+    fit = site_foundation(TRACK, HALFSPACE)
     # the lumped model reproduces the halfspace receptance within a few percent below
     # 100 Hz (Kouroussis et al. 2011); 2.3 % was measured, 5 % is the claim tested
     assert 0 < fit.fitting_error < 0.05
@@ -78,15 +78,13 @@ def test_fit_to_the_site_reports_its_error():
 def test_a_second_fit_of_the_same_site_is_read_from_the_cache(monkeypatch):
     """The fit is stored by site key: the second call must not fit again, and returns the same
     values exactly."""
-    from railvib.scenario import preset_values
-    from railvib.track import fitting
+    from railvib.pipeline import foundation
 
-    soil = preset_values("soil", "homogeneous_halfspace")["layers"]
-    first = fitting.foundation_for_site("ballasted_tram_54e1", soil)
+    first = site_foundation(TRACK, HALFSPACE)
 
     def no_fit(*args, **kwargs):
         raise AssertionError("fitted again")
 
-    monkeypatch.setattr(fitting, "fit_foundation", no_fit)
-    second = fitting.foundation_for_site("ballasted_tram_54e1", soil)
+    monkeypatch.setattr(foundation, "fit_foundation", no_fit)
+    second = site_foundation(TRACK, HALFSPACE)
     assert second == first

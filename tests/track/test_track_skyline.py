@@ -6,10 +6,13 @@ from __future__ import annotations
 import numpy as np
 
 from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
+from railvib.validation.checks.references_dynamics import preset_passage_track
+
+TRACK, FOUNDATION = preset_passage_track()   # the default track, Lysmer foundation estimate
 
 
 def test_skyline_solve_matches_dense():
-    track = OneRailTrack.from_track(None)
+    track = OneRailTrack.from_track(TRACK)
     foundation = Foundation(mass=400.0, stiffness=3e8, damping=1e6, coupling_stiffness=5e7,
                             coupling_damping=1e5)
     model = assemble_track(track, foundation, y_start=0.0, n_sleeper=12, elements_per_bay=3)

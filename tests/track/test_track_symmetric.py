@@ -10,13 +10,16 @@ import scipy.sparse
 from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
 from railvib.track.symmetric import multiply_pair, upper_pair
 from railvib.track.twisted import solve_twisted, twisted_factor
+from railvib.validation.checks.references_dynamics import preset_passage_track
+
+TRACK, FOUNDATION = preset_passage_track()   # the default track, Lysmer foundation estimate
 
 
 def track_model(n_e=4):
     foundation = Foundation(mass=400.0, stiffness=3e8, damping=1e6, coupling_stiffness=5e7,
                             coupling_damping=1e5)
     factor = np.linspace(1.0, 3.0, 15)                     # a support that varies along it
-    return assemble_track(OneRailTrack.from_track(None), foundation, y_start=0.0, n_sleeper=15,
+    return assemble_track(OneRailTrack.from_track(TRACK), foundation, y_start=0.0, n_sleeper=15,
                           elements_per_bay=n_e, support_factor=factor)
 
 
@@ -62,7 +65,7 @@ def test_twisted_solve_matches_dense_with_and_without_foundation_coupling():
     for coupling, n_sleeper in ((5e7, 15), (0.0, 40), (0.0, 2)):
         foundation = Foundation(mass=400.0, stiffness=3e8, damping=1e6,
                                 coupling_stiffness=coupling, coupling_damping=coupling / 500)
-        model = assemble_track(OneRailTrack.from_track(None), foundation, y_start=0.0,
+        model = assemble_track(OneRailTrack.from_track(TRACK), foundation, y_start=0.0,
                                n_sleeper=n_sleeper, elements_per_bay=4)
         dt = 2e-5
         A = model.stiffness + 2 / dt * model.damping + 4 / dt**2 * model.mass

@@ -27,8 +27,7 @@ def symmetric_run():
     receivers = np.array([[4.0, 0, 0], [-4.0, 0, 0], [3.0, 2.5, 0], [-3.0, 2.5, 0],
                           [2.0, 0, 0], [8.0, 0, 0], [16.0, 0, 0], [32.0, 0, 0]])
     frequency = np.array([10.0, 40.0, 100.0])
-    return frequency, transfer_mobility_dataset(TRAM, HALFSPACE, frequency, receivers,
-                                                cache=False)
+    return frequency, transfer_mobility_dataset(TRAM, HALFSPACE, frequency, receivers)
 
 
 def test_mirror_receivers_see_the_same_vertical_and_opposite_transverse_motion(symmetric_run):
@@ -46,9 +45,8 @@ def test_mirror_receivers_see_the_same_vertical_and_opposite_transverse_motion(s
 def test_one_rail_load_breaks_the_symmetry_and_is_the_mean_of_the_two_cases():
     receivers = np.array([[4.0, 0, 0], [-4.0, 0, 0]])
     frequency = np.array([30.0])
-    one = transfer_mobility(TRAM, HALFSPACE, frequency, receivers, load="one_rail",
-                            cache=False)
-    both = transfer_mobility(TRAM, HALFSPACE, frequency, receivers, cache=False)
+    one = transfer_mobility(TRAM, HALFSPACE, frequency, receivers, load="one_rail")
+    both = transfer_mobility(TRAM, HALFSPACE, frequency, receivers)
     # loaded rail at +w/2: the +x receiver moves more than the -x one
     assert abs(one[0, 2, 0]) > abs(one[1, 2, 0])
     # superposition: a unit force on each rail = one rail + its mirror image
@@ -75,7 +73,7 @@ def test_far_field_follows_the_rayleigh_wave():
     frequency = np.array([40.0])
     x = np.linspace(30.0, 40.0, 11)
     receivers = np.stack([x, 0 * x, 0 * x], axis=1)
-    h = transfer_mobility(TRAM, HALFSPACE, frequency, receivers, cache=False)[:, 2, 0]
+    h = transfer_mobility(TRAM, HALFSPACE, frequency, receivers)[:, 2, 0]
     c_r = float(halfspace_rayleigh_velocity(200.0, 400.0))
     k_star = 2 * np.pi * frequency[0] / (c_r * np.sqrt(1 + 0.05j))
     phase_slope, _ = np.polyfit(x, np.unwrap(np.angle(h)), 1)
@@ -101,7 +99,7 @@ def test_a_vanishing_track_tends_to_the_soil_point_mobility():
     frequency = np.array([2.0, 5.0])
     distance = np.array([15.0, 30.0])
     receivers = np.stack([distance, 0 * distance, 0 * distance], axis=1)
-    h = transfer_mobility(track, HALFSPACE, frequency, receivers, cache=False)[:, 2]
+    h = transfer_mobility(track, HALFSPACE, frequency, receivers)[:, 2]
     reference = 2.0 * point_mobility(HALFSPACE, frequency, distance, component="zz")
     k_r = 2 * np.pi * frequency / float(halfspace_rayleigh_velocity(200.0, 400.0))
     bound = (k_r * 1.35) ** 2 / 4 + 1.35**2 / (2 * distance[:, None] ** 2) + 2e-3
@@ -119,32 +117,31 @@ def test_refining_every_discretisation_changes_the_mobility_by_less_than_claimed
 
     frequency = np.array([8.0, 60.0])
     receivers = np.array([[2.5, 0, 0], [12.0, 0, 0], [6.0, 3.0, 1.0]])
-    base = transfer_mobility_dataset(TRAM, HALFSPACE, frequency, receivers, cache=False)
+    base = transfer_mobility_dataset(TRAM, HALFSPACE, frequency, receivers)
     h = base["mobility"].values
     scale = np.abs(h).max(axis=1)
 
     def change(other):
         return np.max(np.abs(other - h).max(axis=1) / scale)
 
-    fine_ky = transfer_mobility(TRAM, HALFSPACE, frequency, receivers, tolerance=1e-6,
-                                cache=False)
+    fine_ky = transfer_mobility(TRAM, HALFSPACE, frequency, receivers, tolerance=1e-6)
     assert change(fine_ky) < 1e-3
     assert change(fine_ky) <= 1.1 * base.attrs["ky_relative_error"]   # the estimate bounds it
     mesh = transfer_mobility(TRAM, HALFSPACE, frequency, receivers,
-                             n_element=2 * base.attrs["n_element"], cache=False)
+                             n_element=2 * base.attrs["n_element"])
     assert change(mesh) < 2e-2
     monkeypatch.setattr(interface, "BAND_PANEL_WIDTH", 1.0)
     monkeypatch.setattr(interface, "TRUNCATION", 4000.0)
     monkeypatch.setattr(radiation, "CLEARANCE_FACTOR", 80.0)
     monkeypatch.setattr(green_table, "STEPS_PER_DAMPING", 32)
-    fine_kx = transfer_mobility(TRAM, HALFSPACE, frequency, receivers, cache=False)
+    fine_kx = transfer_mobility(TRAM, HALFSPACE, frequency, receivers)
     assert change(fine_kx) < 1e-3
 
 
 def test_soil_softens_the_track():
     frequency = np.array([5.0, 50.0])
-    rigid = track_receptance(TRAM, None, frequency, cache=False)
-    on_soil = track_receptance(TRAM, HALFSPACE, frequency, cache=False)
+    rigid = track_receptance(TRAM, None, frequency)
+    on_soil = track_receptance(TRAM, HALFSPACE, frequency)
     assert np.all(np.abs(on_soil) > np.abs(rigid))
     # at low frequency the soil is a spring in series with pads and ballast: more than
     # 10 % softer for a 200 m/s soil under this ballast

@@ -60,15 +60,14 @@ FREQUENCY = np.geomspace(1.0, 2000.0, 120)
 
 
 def test_symmetric_receptance_equals_the_closed_form(tram_track):
-    numerical = track_receptance(tram_track, None, FREQUENCY, tolerance=1e-9, cache=False)
+    numerical = track_receptance(tram_track, None, FREQUENCY, tolerance=1e-9)
     # 1e-6: the bar; the adaptive k_y integral is asked for 1e-9
     np.testing.assert_allclose(numerical, _ballasted_symmetric(tram_track, FREQUENCY),
                                rtol=1e-6, atol=0)
 
 
 def test_one_rail_receptance_is_half_symmetric_plus_half_rocking(tram_track):
-    numerical = track_receptance(tram_track, None, FREQUENCY, load="one_rail", tolerance=1e-9,
-                                 cache=False)
+    numerical = track_receptance(tram_track, None, FREQUENCY, load="one_rail", tolerance=1e-9)
     desired = 0.5 * (_ballasted_symmetric(tram_track, FREQUENCY)
                      + _ballasted_antisymmetric(tram_track, FREQUENCY))
     # 1e-6: as above, the same closed form for each half of the load
@@ -77,8 +76,7 @@ def test_one_rail_receptance_is_half_symmetric_plus_half_rocking(tram_track):
 
 def test_the_two_resonance_peaks_are_where_the_closed_form_puts_them(tram_track):
     frequency = np.linspace(20.0, 800.0, 3121)          # 0.25 Hz steps
-    numerical = np.abs(track_receptance(tram_track, None, frequency, tolerance=1e-7,
-                                        cache=False))
+    numerical = np.abs(track_receptance(tram_track, None, frequency, tolerance=1e-7))
     desired = np.abs(_ballasted_symmetric(tram_track, frequency))
     peaks_numerical = frequency[argrelmax(numerical)[0]]
     peaks_desired = frequency[argrelmax(desired)[0]]
@@ -100,7 +98,7 @@ def test_static_limit_is_the_springs_in_series():
     values = preset_values("track", "ballasted_mainline_60e1")
     values.update(rail_loss_factor=0.0, pad_damping=0.0, ballast_damping=0.0)
     track = track_from_values(values)
-    static = track_receptance(track, None, [1e-3], tolerance=1e-9, cache=False)[0]
+    static = track_receptance(track, None, [1e-3], tolerance=1e-9)[0]
     d = track.sleeper_spacing
     k = 1.0 / (d / track.pad_stiffness + 2 * d / track.ballast_stiffness)
     # 1e-6: the quasi-static value differs from the static closed form by O((ω/ω_0)²) ~ 1e-10
@@ -116,7 +114,6 @@ def test_slab_on_a_rigid_base_is_the_rail_on_its_pads():
     ei = track.rail_bending_stiffness * (1 + 1j * track.rail_loss_factor)
     desired = _closed_form(ei, k_p - track.rail_mass_per_length * w**2)
     for load in ("both_rails", "one_rail"):
-        numerical = track_receptance(track, None, frequency, load=load, tolerance=1e-9,
-                                     cache=False)
+        numerical = track_receptance(track, None, frequency, load=load, tolerance=1e-9)
         # 1e-6: the bar for the rigid-base limit
         np.testing.assert_allclose(numerical, desired, rtol=1e-6, atol=0)

@@ -7,7 +7,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railvib.cache import Cache
 from railvib.errors import InputError
 from railvib.propagation.symmetry import full_wavenumber_grid
 from railvib.scenario import preset_values
@@ -34,7 +33,7 @@ N_ELEMENT = 24
 @pytest.fixture(scope="module")
 def spectrum():
     return transfer_mobility_wavenumber(TRAM, SOIL, FREQUENCY, RECEIVERS_XZ, WAVENUMBER,
-                                        n_element=N_ELEMENT, cache=False)
+                                        n_element=N_ELEMENT)
 
 
 def _trapezoid_weights(k):
@@ -61,7 +60,7 @@ def test_inverse_transform_gives_the_space_domain_mobility(spectrum):
     inverse = np.einsum("rckf,yk->rycf", full, kernel)
     receivers = np.array([[x, y, z] for x, z in RECEIVERS_XZ for y in along])
     reference = transfer_mobility(TRAM, SOIL, FREQUENCY, receivers, n_element=N_ELEMENT,
-                                  tolerance=1e-7, cache=False).reshape(inverse.shape)
+                                  tolerance=1e-7).reshape(inverse.shape)
     scale = np.abs(reference).max(axis=2, keepdims=True)
     # 1e-5: the aliasing (i) and truncation (ii) are ~1e-7, the reference 1e-7 (observed 7e-7)
     np.testing.assert_array_less(np.abs(inverse - reference) / scale, 1e-5)
@@ -90,8 +89,7 @@ def test_rail_transform_integrates_to_the_track_receptance(spectrum):
     bending = TRAM.rail_bending_stiffness * (1 + 1j * TRAM.rail_loss_factor)
     tail = 1 / (3 * np.pi * bending * K_MAX**3)
     inverse = (full * _trapezoid_weights(k)[:, None]).sum(axis=0) / (2 * np.pi) + tail
-    reference = track_receptance(TRAM, SOIL, FREQUENCY, n_element=N_ELEMENT, tolerance=1e-8,
-                                 cache=False)
+    reference = track_receptance(TRAM, SOIL, FREQUENCY, n_element=N_ELEMENT, tolerance=1e-8)
     # 5e-6: the tail is 9e-4 of the receptance and its first correction 2e-3 of the tail
     # (observed 2e-7); without the tail the error would be 9e-4
     np.testing.assert_allclose(inverse, reference, rtol=5e-6, atol=0)
@@ -124,28 +122,14 @@ def test_x_and_z_are_even_in_k_and_y_is_odd():
     assert np.all(plus[0, :, 1] == 0)
 
 
-def test_dataset_labels_and_cache(tmp_path, monkeypatch):
-    cache = Cache(tmp_path)
+def test_dataset_labels():
     k = np.linspace(0.0, 2.0, 5)
-    first = transfer_mobility_wavenumber(TRAM, SOIL, [20.0], [[3.0, 0.0]], k, n_element=8,
-                                         cache=cache)
+    first = transfer_mobility_wavenumber(TRAM, SOIL, [20.0], [[3.0, 0.0]], k, n_element=8)
     assert first["mobility_wavenumber"].shape == (1, 3, 5, 1)
     assert list(first["component"].values) == ["x", "y", "z"]
     for name in [*first.data_vars, *first.coords]:
         assert first[name].attrs["units"] and first[name].attrs["long_name"]
     assert first["mobility_wavenumber"].attrs["units"] == "m^2/(N s)"
-
-    def fail(*args, **kwargs):
-        raise AssertionError("recomputed instead of reading the cache")
-
-    monkeypatch.setattr(mobility_module, "coupled_integrand", fail)
-    again = transfer_mobility_wavenumber(TRAM, SOIL, [20.0], [[3.0, 0.0]], k, n_element=8,
-                                         cache=cache)
-    np.testing.assert_array_equal(again["mobility_wavenumber"].values,
-                                  first["mobility_wavenumber"].values)
-    with pytest.raises(AssertionError, match="recomputed"):       # another grid: computed
-        transfer_mobility_wavenumber(TRAM, SOIL, [20.0], [[3.0, 0.0]], 2 * k, n_element=8,
-                                     cache=cache)
 
 
 @pytest.mark.parametrize(("kwargs", "message"), [
@@ -160,5 +144,5 @@ def test_bad_inputs_give_one_line_errors(kwargs, message):
     args.update(kwargs)
     with pytest.raises(InputError) as error:
         transfer_mobility_wavenumber(TRAM, SOIL, args["frequency"], args["receivers"],
-                                     args["wavenumber"], cache=False)
+                                     args["wavenumber"])
     assert str(error.value).startswith(message)

@@ -23,7 +23,7 @@ from railvib.dynamics.timestep import _as_list, maximum_time_step
 from railvib.errors import InputError
 from railvib.track import skyline
 from railvib.track.assembly import assemble_track, elements_per_bay
-from railvib.track.support import Foundation, OneRailTrack, lysmer_foundation
+from railvib.track.support import Foundation, OneRailTrack
 from railvib.track.symmetric import upper_pair
 from railvib.track.twisted import twisted_factor
 
@@ -41,16 +41,17 @@ NEWTON_TOLERANCE = 1e-9
 """Newton stops when the force update is below this fraction of the largest wheel load."""
 
 
-def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time_step=None,
+def simulate(vehicle, track, defects, speed, *, foundation: Foundation, time_step=None,
              track_start=None, track_end=None, maximum_frequency=MAXIMUM_FREQUENCY,
              n_elements_per_bay=None, record_sleepers=None) -> xr.Dataset:
-    """Simulate the passage of `vehicle` (a :class:`railvib.vehicle.Vehicle` or a preset
-    name) over `defects` on `track` (preset name, mapping or track object; None: the default
-    preset) at `speed` [m/s].
+    """Simulate the passage of `vehicle` (a :class:`railvib.vehicle.Vehicle` or a vehicle
+    preset name) over `defects` on `track` (a :class:`railvib.track_soil.BallastedTrack`, or
+    one rail's share of it, a :class:`railvib.track.OneRailTrack`) at `speed` [m/s].
 
-    `foundation` (a :class:`railvib.track.Foundation` or mapping, per whole sleeper) overrides
-    the foundation fitted to the 2.5D receptance of `soil`; with neither, a Lysmer estimate on
-    the default homogeneous halfspace is used (and labelled so). `time_step` [s] defaults to
+    `foundation` is the lumped foundation (a :class:`railvib.track.Foundation`, per whole
+    sleeper): the one the pipeline fits to the 2.5D receptance of the site
+    (:func:`railvib.pipeline.site_foundation`), a given one, or a first estimate
+    (:func:`railvib.track.lysmer_foundation`). `time_step` [s] defaults to
     :func:`maximum_time_step`; `track_start`, `track_end` [m] bound the passage (module doc);
     `record_sleepers`: positions [m] of the sleepers whose forces are returned (default: the
     five nearest each local defect).
@@ -70,7 +71,9 @@ def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time
         raise InputError("analysis.speed", speed, "> 0", unit="m/s")
     defects = _as_list(defects)
     one_rail = OneRailTrack.from_track(track)
-    found = _foundation(track, soil, foundation)
+    if not isinstance(foundation, Foundation):
+        raise InputError("foundation", type(foundation).__name__, "a railvib.track.Foundation")
+    found = foundation
     radius = np.asarray(vehicle.wheel_radius, dtype=float)
     hertz = np.array([one_rail.hertz_constant or hertz_from_radii(R, one_rail.rail_crown_radius)
                       for R in radius])
@@ -170,27 +173,6 @@ def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time
         record=record, static_load=static_load, wheel_start=wheel_start, speed=speed, dt=dt,
         hertz=hertz, failures=int(failures), track_start=y_first, track_end=y_last,
         loop_seconds=loop_seconds)
-
-
-def _foundation(track, soil, foundation) -> Foundation:
-    if foundation is not None:
-        return Foundation.from_any(foundation)
-    explicit = track.get("foundation") if isinstance(track, dict) else getattr(
-        track, "foundation", None)
-    if explicit is not None:
-        return Foundation.from_any(explicit)
-    if soil is not None:
-        from railvib.track.fitting import foundation_for_site
-
-        return foundation_for_site(track, soil)
-    from railvib.scenario import preset_values
-
-    layer = preset_values("soil", "homogeneous_halfspace")["layers"][0]
-    cs, cp, rho = (layer["shear_wave_velocity"], layer["compression_wave_velocity"],
-                   layer["density"])
-    ratio = (cp / cs) ** 2
-    nu = (ratio - 2) / (2 * (ratio - 1))
-    return lysmer_foundation(track, shear_modulus=rho * cs**2, poisson_ratio=nu, density=rho)
 
 
 def _record_sleepers(model, defects, positions, y_first, y_last) -> np.ndarray:

@@ -3,14 +3,16 @@
 Steps (DESIGN.md section 1):
 
 1. ``models``       the kernel objects of the scenario (SI, frozen);
-2. ``forces``       vehicle/track interaction over the defect: wheel/rail forces F_i(t)
+2. ``foundation``   the lumped foundation of the time-domain track: given, or fitted to the 2.5D
+                    receptance of the site (cached on disk);
+3. ``forces``       vehicle/track interaction over the defect: wheel/rail forces F_i(t)
                     (:func:`railvib.dynamics.simulate`);
-3. ``mobilities``   2.5D track/soil transfer mobilities from the defect to the receivers
+4. ``mobilities``   2.5D track/soil transfer mobilities from the defect to the receivers
                     (:func:`railvib.track_soil.transfer_mobility_dataset`, cached on disk;
                     for the moving source also on a (k_y, f) grid);
-4. ``combination``  receiver velocities (:mod:`railvib.propagation`) and the indicators
+5. ``combination``  receiver velocities (:mod:`railvib.propagation`) and the indicators
                     (:mod:`railvib.pipeline.indicators`);
-5. ``outputs``      results.nc, summary.csv, figures and report.html.
+6. ``outputs``      results.nc, summary.csv, figures and report.html.
 
 Nothing is written to the output folder before every computing step has succeeded, and each file
 is written atomically, so a failed or interrupted run leaves no half-written results.
@@ -21,7 +23,7 @@ the same frame, so the mobilities are computed at ``(x, y - y_d, z)``.
 
 Moving source (``"moving"``, beyond the paper): every wheel force, and with
 ``contributions = ["dynamic", "quasi_static"]`` every static axle load, travels with the vehicle;
-step 3 then also computes the mobilities on a (k_y, f) grid and step 4 combines them in the
+step 4 then also computes the mobilities on a (k_y, f) grid and step 5 combines them in the
 wavenumber domain (:mod:`railvib.pipeline.moving`, :mod:`railvib.propagation.moving_source`).
 """
 
@@ -35,6 +37,7 @@ import xarray as xr
 from railvib.io import summary_rows
 from railvib.pipeline.combination import combine
 from railvib.pipeline.forces import compute_forces, output_sampling, simulation_time_step
+from railvib.pipeline.foundation import site_foundation, track_foundation
 from railvib.pipeline.mobilities import (
     compute_mobilities,
     compute_wavenumber_mobilities,
@@ -47,11 +50,12 @@ from railvib.scenario import Scenario
 
 __all__ = ["STEPS", "Models", "build_models", "combine", "compute_forces", "compute_mobilities",
            "compute_wavenumber_mobilities", "mobility_frequencies", "output_sampling",
-           "receiver_points", "run_scenario", "simulation_time_step", "summary_rows",
-           "write_outputs"]
+           "receiver_points", "run_scenario", "simulation_time_step", "site_foundation",
+           "summary_rows", "track_foundation", "write_outputs"]
 
 STEPS = {
     "models": "build the soil, track, vehicle and defect models",
+    "foundation": "lumped foundation of the time-domain track (given, or fitted to the site)",
     "forces": "vehicle/track interaction over the defect (wheel/rail forces)",
     "mobilities": "2.5D track/soil transfer mobilities",
     "combination": "receiver velocities and indicators",
@@ -70,8 +74,10 @@ def run_scenario(scenario: Scenario, output_directory: str | Path, *,
 
     step("models")
     models = build_models(scenario, base_directory=base_directory)
+    step("foundation")
+    foundation = track_foundation(models)
     step("forces")
-    forces = compute_forces(scenario, models)
+    forces = compute_forces(scenario, models, foundation)
     step("mobilities")
     mobilities = compute_mobilities(scenario, models)
     wavenumber = compute_wavenumber_mobilities(scenario, models)

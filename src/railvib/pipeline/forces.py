@@ -8,9 +8,10 @@ from fractions import Fraction
 
 import xarray as xr
 
-from railvib.errors import NotImplementedStepError
+from railvib.pipeline.foundation import track_foundation
 from railvib.pipeline.models import Models
 from railvib.scenario import Scenario
+from railvib.track import Foundation
 
 OUTPUT_OVERSAMPLING = 20
 """Output sampling rate / frequency_max: 20 keeps the peak of a sampled frequency_max sine within
@@ -40,16 +41,15 @@ def simulation_time_step(scenario: Scenario, models: Models) -> float:
     return output_interval / math.ceil(output_interval / limit)
 
 
-def compute_forces(scenario: Scenario, models: Models) -> xr.Dataset:
-    """Wheel/rail forces over the defect (step 1)."""
+def compute_forces(scenario: Scenario, models: Models,
+                   foundation: Foundation | None = None) -> xr.Dataset:
+    """Wheel/rail forces over the defect (step 1) on the track with `foundation` (default: the
+    ``foundation`` step's, :func:`railvib.pipeline.foundation.track_foundation`)."""
     from railvib.dynamics import simulate
 
-    if scenario.track.type != "ballasted":
-        raise NotImplementedStepError("vehicle/track interaction on slab or embedded track "
-                                      "(only ballasted track is built in the time domain)",
-                                      "issue 6")
+    if foundation is None:
+        foundation = track_foundation(models)
     analysis = scenario.analysis
     return simulate(models.vehicle, models.track, models.defects, analysis.speed,
-                    soil=models.soil, foundation=models.foundation,
-                    time_step=simulation_time_step(scenario, models),
+                    foundation=foundation, time_step=simulation_time_step(scenario, models),
                     track_start=analysis.track_start, track_end=analysis.track_end)

@@ -1,12 +1,20 @@
 """Step ``mobilities``: the 2.5D track/soil transfer mobilities from the source to the
-receivers (:func:`railvib.track_soil.transfer_mobility_dataset`, cached on disk), and for the
-moving source also on a (k_y, f) grid (:mod:`railvib.pipeline.moving`)."""
+receivers (:func:`railvib.track_soil.transfer_mobility_dataset`), and for the moving source
+also on a (k_y, f) grid (:mod:`railvib.pipeline.moving`).
+
+Both depend only on the site, the track and the receivers, and cost most of a run: they are
+cached on disk by content hash (:func:`railvib.cache.cached`), so a new speed, defect or
+vehicle reuses them. The kernels of :mod:`railvib.track_soil` compute; caching happens here.
+"""
 
 from __future__ import annotations
+
+from dataclasses import asdict
 
 import numpy as np
 import xarray as xr
 
+from railvib.cache import cached
 from railvib.pipeline.models import Models
 from railvib.scenario import Scenario
 
@@ -27,19 +35,45 @@ def mobility_frequencies(scenario: Scenario) -> np.ndarray:
     return np.arange(step, scenario.analysis.frequency_max + step / 2, step)
 
 
-def compute_mobilities(scenario: Scenario, models: Models) -> xr.Dataset:
-    """Transfer mobilities from the source to the receivers (step 2), cached on disk."""
+def site_inputs(track, soil) -> dict:
+    """The cache-key inputs of a track on a soil (both frozen dataclasses)."""
+    return {"track": {"type": type(track).__name__, **asdict(track)}, "soil": asdict(soil)}
+
+
+def transfer_mobilities(track, soil, frequency, receivers, *, load: str = "both_rails",
+                        tolerance: float = 1e-3, n_element: int | None = None,
+                        cache=None) -> xr.Dataset:
+    """:func:`railvib.track_soil.transfer_mobility_dataset` through the cache (`cache`: a
+    :class:`railvib.cache.Cache`, default the user cache); the key is the ``cache_key``
+    attribute."""
     from railvib.track_soil import transfer_mobility_dataset
 
-    return transfer_mobility_dataset(models.track, models.soil, mobility_frequencies(scenario),
-                                     receiver_points(scenario, models))
+    frequency = np.atleast_1d(np.asarray(frequency, dtype=float))
+    receivers = np.atleast_2d(np.asarray(receivers, dtype=float))
+    inputs = {**site_inputs(track, soil), "frequency": frequency, "receivers": receivers,
+              "load": load, "tolerance": float(tolerance), "n_element": n_element}
+    return cached("track_soil_mobility", inputs, lambda: transfer_mobility_dataset(
+        track, soil, frequency, receivers, load=load, tolerance=tolerance,
+        n_element=n_element), cache=cache)
+
+
+def compute_mobilities(scenario: Scenario, models: Models) -> xr.Dataset:
+    """Transfer mobilities from the source to the receivers (step 2), cached on disk."""
+    return transfer_mobilities(models.track, models.soil, mobility_frequencies(scenario),
+                               receiver_points(scenario, models))
 
 
 def compute_wavenumber_mobilities(scenario: Scenario, models: Models) -> xr.Dataset | None:
-    """The moving source's mobilities on a (k_y, f) grid (:mod:`railvib.pipeline.moving`), cached on
-    disk; None for the fixed source."""
+    """The moving source's mobilities on a (k_y, f) grid (:mod:`railvib.pipeline.moving`),
+    cached on disk; None for the fixed source."""
     if scenario.analysis.source_model != "moving":
         return None
     from railvib.pipeline.moving import wavenumber_mobilities
 
-    return wavenumber_mobilities(scenario, models, mobility_frequencies(scenario))
+    frequency = mobility_frequencies(scenario)
+    points = np.array([[r.x, r.z] for r in scenario.receivers], dtype=float)
+    period = scenario.analysis.moving_period_length
+    inputs = {**site_inputs(models.track, models.soil), "frequency": frequency,
+              "receivers": points, "moving_period_length": float(period)}
+    return cached("track_soil_mobility_wavenumber", inputs, lambda: wavenumber_mobilities(
+        models.track, models.soil, frequency, points, period_length=period))

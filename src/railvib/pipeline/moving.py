@@ -60,8 +60,10 @@ def wavenumber_cut(frequency, *, slowest_shear_speed: float, clearance: float) -
     return SHEAR_MARGIN * omega / slowest_shear_speed + EVANESCENT_DECAY / clearance
 
 
-def wavenumber_mobilities(scenario, models, frequency) -> xr.Dataset:
-    """M̃ on the uniform grid k = 0, Δk, ... for every receiver's (x, z), zero above k_cut(f).
+def wavenumber_mobilities(track, soil, frequency, receivers, *, period_length: float
+                          ) -> xr.Dataset:
+    """M̃ on the uniform grid k = 0, Δk, ... for every receiver's (x, z) [m] (`receivers`, shape
+    (n_receiver, 2)), zero above k_cut(f), at `frequency` [Hz]; Δk = 2π / `period_length`.
 
     Returns a Dataset with ``mobility_wavenumber`` (receiver, component, wavenumber,
     frequency) [m²/(N s)], coordinates ``wavenumber`` [rad/m] and ``frequency`` [Hz], and the
@@ -71,11 +73,11 @@ def wavenumber_mobilities(scenario, models, frequency) -> xr.Dataset:
     from railvib.track_soil.mobility import receiver_clearance
 
     frequency = np.asarray(frequency, dtype=float)
-    points = np.array([[r.x, r.y, r.z] for r in scenario.receivers])
-    receivers = points[:, [0, 2]]  # (x, z): the grid is along y
-    clearance = float(receiver_clearance(points, 0.5 * models.track.footprint_width).min())
-    slowest = min(layer.shear_wave_velocity for layer in models.soil.layers)
-    period = scenario.analysis.moving_period_length
+    receivers = np.asarray(receivers, dtype=float)  # (x, z): the grid is along y
+    points = np.column_stack([receivers[:, 0], np.zeros(len(receivers)), receivers[:, 1]])
+    clearance = float(receiver_clearance(points, 0.5 * track.footprint_width).min())
+    slowest = min(layer.shear_wave_velocity for layer in soil.layers)
+    period = period_length
     step = 2.0 * np.pi / period
     cut = wavenumber_cut(frequency, slowest_shear_speed=slowest, clearance=clearance)
     n_k = math.floor(cut.max() / step) + 1
@@ -83,7 +85,7 @@ def wavenumber_mobilities(scenario, models, frequency) -> xr.Dataset:
     table = np.zeros((len(receivers), 3, n_k, frequency.size), dtype=complex)
     for band in np.array_split(np.arange(frequency.size), min(MOBILITY_BANDS, frequency.size)):
         n_band = math.floor(cut[band].max() / step) + 1
-        part = transfer_mobility_wavenumber(models.track, models.soil, frequency[band], receivers,
+        part = transfer_mobility_wavenumber(track, soil, frequency[band], receivers,
                                             wavenumber[:n_band])
         table[:, :, :n_band, band] = part["mobility_wavenumber"].values
     return xr.Dataset(

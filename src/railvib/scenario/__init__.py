@@ -12,9 +12,17 @@ from railvib.scenario.loading import (
     scenario_from_dict,
 )
 from railvib.scenario.model import Scenario
-from railvib.scenario.presets import library, preset_names, preset_values
+from railvib.scenario.presets import (
+    DEFAULT_TRACK,
+    library,
+    preset_names,
+    preset_values,
+    soil_preset,
+    track_preset,
+)
 
 __all__ = [
+    "DEFAULT_TRACK",
     "Scenario",
     "default_scenario",
     "default_scenario_text",
@@ -24,4 +32,6 @@ __all__ = [
     "preset_values",
     "read_toml",
     "scenario_from_dict",
+    "soil_preset",
+    "track_preset",
 ]

@@ -73,3 +73,22 @@ def library(kind: str | None = None) -> list[tuple[str, str, str]]:
     """``(kind, name, description)`` of every preset, or of those of one `kind`."""
     kinds = KINDS if kind is None else (kind,)
     return [(k, name, preset_description(k, name)) for k in kinds for name in preset_names(k)]
+
+
+DEFAULT_TRACK = "ballasted_tram_54e1"
+"""The track preset of the default scenario."""
+
+
+def track_preset(name: str = DEFAULT_TRACK):
+    """The kernel object of a track preset (:class:`railvib.track_soil.BallastedTrack` or
+    :class:`~railvib.track_soil.SlabTrack`)."""
+    from railvib.track_soil import track_from_values
+
+    return track_from_values(preset_values("track", name))
+
+
+def soil_preset(name: str):
+    """The kernel object of a soil preset (:class:`railvib.soil.SoilProfile`)."""
+    from railvib.scenario.soil import SoilSection
+
+    return SoilSection.model_validate(preset_values("soil", name)).to_model()

@@ -85,7 +85,12 @@ def compute_site(data: dict, cache_directory: str, base_directory: str | None) -
     os.environ["RAILVIB_CACHE"] = cache_directory
     start = time.perf_counter()
     try:
-        from railvib.pipeline import build_models, compute_mobilities, compute_wavenumber_mobilities
+        from railvib.pipeline import (
+            build_models,
+            compute_mobilities,
+            compute_wavenumber_mobilities,
+            track_foundation,
+        )
         from railvib.scenario import scenario_from_dict
 
         scenario = scenario_from_dict(data)
@@ -93,11 +98,8 @@ def compute_site(data: dict, cache_directory: str, base_directory: str | None) -
         before = set(Path(cache_directory).glob("*.nc"))
         mobilities = compute_mobilities(scenario, models)
         compute_wavenumber_mobilities(scenario, models)  # the moving source's, else nothing
-        if (scenario.track.type == "ballasted" and models.foundation is None
-                and getattr(models.track, "foundation", None) is None):
-            from railvib.track import foundation_for_site
-
-            foundation_for_site(models.track, models.soil)
+        if scenario.track.type == "ballasted":
+            track_foundation(models)                     # given, or fitted and cached
         key = str(mobilities.attrs["cache_key"])
         entry = Path(cache_directory) / f"{key}.nc"
         stat = entry.stat()

@@ -13,22 +13,17 @@ Modules, in the order of the method:
 """
 
 from railvib.track.assembly import TrackModel, assemble_track, elements_per_bay
-from railvib.track.fitting import (
-    fit_foundation,
-    foundation_for_site,
-    lumped_receptance,
-)
-from railvib.track.support import DEFAULT_TRACK, Foundation, OneRailTrack, lysmer_foundation
+from railvib.track.fitting import FIT_FREQUENCIES, fit_foundation, lumped_receptance
+from railvib.track.support import Foundation, OneRailTrack, lysmer_foundation
 
 __all__ = [
-    "DEFAULT_TRACK",
+    "FIT_FREQUENCIES",
     "Foundation",
     "OneRailTrack",
     "TrackModel",
     "assemble_track",
     "elements_per_bay",
     "fit_foundation",
-    "foundation_for_site",
     "lumped_receptance",
     "lysmer_foundation",
 ]

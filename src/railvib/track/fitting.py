@@ -6,7 +6,8 @@ receptance at a rail seat
 .. math:: H_l(\omega) = N^T (K + i\omega C - \omega^2 M)^{-1} N ,
 
 computed on a finite track of :data:`FIT_BAYS` bays loaded at its middle sleeper (all
-frequencies in one block-diagonal sparse solve). The five foundation values
+frequencies in one block-diagonal sparse solve). The target and the first guess come from the
+pipeline (:mod:`railvib.pipeline.foundation`), which also caches the fit. The five foundation values
 :math:`(m_f, k_f, d_f, k_c, d_c)` minimise the relative misfit to a target receptance
 :math:`H_t` (the 2.5D one of the same site, both rails loaded, which is the symmetric case the
 one-rail model represents),
@@ -46,7 +47,7 @@ import scipy.sparse
 import scipy.sparse.linalg
 
 from railvib.track.assembly import assemble_track
-from railvib.track.support import Foundation, OneRailTrack, lysmer_foundation
+from railvib.track.support import Foundation, OneRailTrack
 
 FIT_FREQUENCIES = np.geomspace(2.0, 100.0, 16)
 """Frequencies [Hz] of the fit: 16 per 1.7 decades up to the 100 Hz validity limit."""
@@ -64,7 +65,7 @@ def lumped_receptance(track, foundation: Foundation, frequency, *, n_bay: int = 
                       elements_per_bay: int = 2) -> np.ndarray:
     """Receptance H_l [m/N], shape (n_frequency,), of the one-rail lumped track at a rail seat
     over a sleeper, at `frequency` [Hz] (module docstring)."""
-    one_rail = track if isinstance(track, OneRailTrack) else OneRailTrack.from_track(track)
+    one_rail = OneRailTrack.from_track(track)
     d = one_rail.sleeper_spacing
     model = assemble_track(one_rail, foundation, y_start=-0.5 * n_bay * d, n_sleeper=n_bay + 1,
                            elements_per_bay=elements_per_bay)
@@ -90,7 +91,7 @@ def lumped_receptance(track, foundation: Foundation, frequency, *, n_bay: int = 
 def fit_foundation(track, frequency, receptance, *, initial: Foundation) -> Foundation:
     """The :class:`Foundation` whose lumped receptance fits `receptance` [m/N] at `frequency`
     [Hz] (module docstring), starting from `initial`; its ``fitting_error`` is ε."""
-    one_rail = track if isinstance(track, OneRailTrack) else OneRailTrack.from_track(track)
+    one_rail = OneRailTrack.from_track(track)
     target = np.asarray(receptance, dtype=complex)
     start = np.array([getattr(initial, n) for n in _NAMES], dtype=float)
     start[3] = max(start[3], 0.1 * start[1])
@@ -125,89 +126,3 @@ def fit_foundation(track, frequency, receptance, *, initial: Foundation) -> Foun
         fitted = lumped_receptance(one_rail, foundation(x), frequency)
         return foundation(x, source="fitted", fitting_error=relative(fitted, target))
     return foundation(x, source="fitted", fitting_error=relative(coupled, target))
-
-
-def foundation_for_site(track, soil, *, frequency=FIT_FREQUENCIES) -> Foundation:
-    """The foundation fitted to the 2.5D receptance (both rails loaded) of `track` on `soil`
-    (a :class:`railvib.soil.SoilProfile`, a scenario soil section, a soil preset name, or a
-    list of layer tables); `track` as in :meth:`.OneRailTrack.from_track` (ballasted)."""
-    from railvib.soil import SoilProfile
-    from railvib.track_soil import BallastedTrack, track_from_values, track_receptance
-
-    if track is None or isinstance(track, str):
-        from railvib.scenario import preset_values
-        from railvib.track.support import DEFAULT_TRACK
-
-        track = preset_values("track", track or DEFAULT_TRACK)
-    if isinstance(soil, str):
-        from railvib.scenario import preset_values
-
-        soil = preset_values("soil", soil)["layers"]
-    if hasattr(soil, "to_model"):                       # a validated scenario section
-        soil = soil.to_model()
-    if isinstance(soil, dict):
-        soil = soil["layers"]
-    if not isinstance(soil, SoilProfile):
-        soil = SoilProfile.from_values(soil)
-    if isinstance(track, dict):
-        section = track_from_values(track)
-    elif isinstance(track, BallastedTrack):
-        section = track
-    else:                                               # a validated scenario section
-        values = track.model_dump(exclude_none=True)
-        values.pop("hertz_constant", None)
-        section = track_from_values(values)
-    key = _fit_key(section, soil, frequency)
-    cached = _cached_fit(key)
-    if cached is not None:
-        return cached
-    target = track_receptance(section, soil, frequency, load="both_rails")
-    top = soil.layers[0]
-    initial = lysmer_foundation(track, shear_modulus=_value(top, "shear_modulus"),
-                                poisson_ratio=_value(top, "poisson_ratio"),
-                                density=top.density)
-    fitted = fit_foundation(track, frequency, target, initial=initial)
-    _store_fit(key, fitted)
-    return fitted
-
-
-_FIT_FIELDS = {"mass": "kg", "stiffness": "N/m", "damping": "N s/m",
-               "coupling_stiffness": "N/m", "coupling_damping": "N s/m", "fitting_error": "1"}
-
-
-def _fit_key(section, soil, frequency) -> str:
-    """Cache key of a fit: the 2.5D track section, the soil and the fitting frequencies (the
-    fit is deterministic in them, and costs seconds, so a sweep over one site fits once)."""
-    from railvib.cache import cache_key
-
-    return cache_key("foundation_fit", {"track": section, "soil": list(soil.layers),
-                                        "frequency": np.asarray(frequency, dtype=float)})
-
-
-def _cached_fit(key: str) -> Foundation | None:
-    from railvib.cache import Cache
-
-    stored = Cache().get(key)
-    if stored is None:
-        return None
-    values = {name: float(stored[name].values) for name in _FIT_FIELDS}
-    return Foundation(**values, source="fitted")
-
-
-def _store_fit(key: str, fitted: Foundation) -> None:
-    import xarray as xr
-
-    from railvib.cache import Cache
-
-    Cache().put(key, xr.Dataset({
-        name: ((), float(getattr(fitted, name)),
-               {"units": unit, "long_name": f"fitted foundation {name.replace('_', ' ')}"})
-        for name, unit in _FIT_FIELDS.items()}))
-
-
-def _value(layer, name):
-    cs, cp, rho = layer.shear_wave_velocity, layer.compression_wave_velocity, layer.density
-    if name == "shear_modulus":
-        return rho * cs**2
-    ratio = (cp / cs) ** 2
-    return (ratio - 2) / (2 * (ratio - 1))

@@ -1,8 +1,9 @@
 """The parameters of the one-rail time-domain track, and the lumped foundation.
 
-The time-domain model carries **one rail and half the vehicle**. The track fields are given as
-they are measured (:mod:`railvib.scenario.track`): pads per rail seat, sleeper mass, ballast
-stiffness and damping per whole sleeper (both rails). The one-rail model therefore takes
+The time-domain model carries **one rail and half the vehicle**. The track
+(:class:`railvib.track_soil.BallastedTrack`, the same object the 2.5D model takes) is given as
+it is measured: pads per rail seat, sleeper mass, ballast stiffness and damping per whole
+sleeper (both rails). The one-rail model therefore takes
 
 =========================  ======================================================
 rail                       one rail: ``rail_bending_stiffness``, ``rail_mass_per_length``
@@ -24,9 +25,6 @@ import dataclasses
 import math
 
 from railvib.errors import InputError, NotImplementedStepError
-
-DEFAULT_TRACK = "ballasted_tram_54e1"
-"""Track preset taken when no track is given."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -111,59 +109,39 @@ class OneRailTrack:
 
     @classmethod
     def from_track(cls, track) -> OneRailTrack:
-        """One rail's share of `track`: a preset name, None (the default preset), a mapping of
-        the scenario track fields, or an object with those fields (a track dataclass or a
-        validated scenario section)."""
-        if track is None or isinstance(track, str):
-            from railvib.scenario import preset_values
+        """One rail's share of `track`, a :class:`railvib.track_soil.BallastedTrack` (already
+        validated); a :class:`OneRailTrack` is returned as it is."""
+        from railvib.track_soil.sections import BallastedTrack, SlabTrack
 
-            track = preset_values("track", track or DEFAULT_TRACK)
-        get = track.get if isinstance(track, dict) else lambda n, d=None: getattr(track, n, d)
-        kind = get("type", None)
-        if kind == "slab" or get("slab_bending_stiffness", None) is not None:
+        if isinstance(track, OneRailTrack):
+            return track
+        if isinstance(track, SlabTrack):
             raise NotImplementedStepError("slab and embedded track in the time-domain "
                                           "vehicle/track model (ballasted only)", "issue 6")
-
-        def value(name, default=None):
-            v = get(name, default)
-            if v is None:
-                raise InputError(f"track.{name}", ..., "is required")
-            v = float(v)
-            if not math.isfinite(v) or v < 0:
-                raise InputError(f"track.{name}", v, ">= 0 and finite")
-            return v
-
-        spacing = value("sleeper_spacing")
-        if spacing <= 0:
-            raise InputError("track.sleeper_spacing", spacing, "> 0", unit="m")
-        hertz = get("hertz_constant", None)
-        return cls(rail_bending_stiffness=value("rail_bending_stiffness"),
-                   rail_mass_per_length=value("rail_mass_per_length"),
-                   rail_loss_factor=value("rail_loss_factor", 0.01),
-                   pad_stiffness=value("pad_stiffness"), pad_damping=value("pad_damping"),
-                   sleeper_mass=value("sleeper_mass") / 2,
-                   ballast_stiffness=value("ballast_stiffness") / 2,
-                   ballast_damping=value("ballast_damping") / 2,
-                   ballast_mass=value("ballast_mass", 0.0) / 2,
-                   sleeper_spacing=spacing,
-                   rail_crown_radius=value("rail_crown_radius", 0.3),
-                   hertz_constant=None if hertz is None else float(hertz))
+        if not isinstance(track, BallastedTrack):
+            raise InputError("track", type(track).__name__, "a BallastedTrack (the time-domain "
+                             "model builds one rail's share of it)")
+        return cls(rail_bending_stiffness=track.rail_bending_stiffness,
+                   rail_mass_per_length=track.rail_mass_per_length,
+                   rail_loss_factor=track.rail_loss_factor,
+                   pad_stiffness=track.pad_stiffness, pad_damping=track.pad_damping,
+                   sleeper_mass=track.sleeper_mass / 2,
+                   ballast_stiffness=track.ballast_stiffness / 2,
+                   ballast_damping=track.ballast_damping / 2,
+                   ballast_mass=track.ballast_mass / 2,
+                   sleeper_spacing=track.sleeper_spacing,
+                   rail_crown_radius=track.rail_crown_radius,
+                   hertz_constant=track.hertz_constant)
 
 
-def lysmer_foundation(track, *, shear_modulus: float, poisson_ratio: float,
-                      density: float) -> Foundation:
+def lysmer_foundation(track, layer) -> Foundation:
     """First guess of the foundation per whole sleeper from Lysmer's analog (FACTS.md): a
-    footing of the area ``ballast_width x sleeper_spacing`` (equivalent radius r0) on a
-    halfspace: k_f = 4 G r0/(1-ν), d_f = 3.4 r0² √(Gρ)/(1-ν), m_f = 0.27 ρ r0³/(1-ν); no
-    coupling. `shear_modulus` [Pa], `poisson_ratio` [-], `density` [kg/m^3]."""
-    if track is None or isinstance(track, str):
-        from railvib.scenario import preset_values
-
-        track = preset_values("track", track or DEFAULT_TRACK)
-    get = track.get if isinstance(track, dict) else lambda n, d=None: getattr(track, n, d)
-    width = float(get("ballast_width", None) or get("sleeper_length", 2.4))
-    r0 = math.sqrt(width * float(get("sleeper_spacing")) / math.pi)
-    G, nu, rho = shear_modulus, poisson_ratio, density
+    footing of the area ``ballast_width x sleeper_spacing`` (equivalent radius r0) of `track` (a
+    :class:`railvib.track_soil.BallastedTrack`) on a halfspace of the soil `layer` (a
+    :class:`railvib.soil.Layer`, shear modulus G, Poisson's ratio ν, density ρ):
+    k_f = 4 G r0/(1-ν), d_f = 3.4 r0² √(Gρ)/(1-ν), m_f = 0.27 ρ r0³/(1-ν); no coupling."""
+    r0 = math.sqrt(track.ballast_width * track.sleeper_spacing / math.pi)
+    G, nu, rho = layer.shear_modulus, layer.poisson_ratio, layer.density
     return Foundation(mass=0.27 * rho * r0**3 / (1 - nu), stiffness=4 * G * r0 / (1 - nu),
                       damping=3.4 * r0**2 * math.sqrt(G * rho) / (1 - nu),
                       source="lysmer estimate")

@@ -7,7 +7,7 @@ and the line-source transfer mobility of the FTA detailed assessment (DESIGN.md 
 Data flow (one module each): sections → track_model (cross-section equations per (k_y, ω)) →
 green_table (soil Green's functions, tabulated) → interface (boundary elements, footprint
 stiffness) → coupled (the coupled system per (k_y, ω)) → radiation (field at receivers) →
-quadrature (k_x and adaptive k_y integrals) → mobility (public functions, cache) →
+quadrature (k_x and adaptive k_y integrals) → mobility (public functions) →
 line_source, plots; wavenumber (the mobilities in the k_y domain, for the moving source).
 """
 

@@ -43,7 +43,7 @@ def line_source_mobility(track, soil, distances, *, source_length: float = 30.0,
                          spacing: float = 1.0, f_min: float = 1.0, f_max: float = 100.0,
                          frequencies_per_band: int = 5, depth: float = 0.0,
                          component: str = "z", load: str = "both_rails",
-                         tolerance: float = 1e-3, cache=True) -> xr.Dataset:
+                         tolerance: float = 1e-3) -> xr.Dataset:
     """Line-source transfer mobility in one-third-octave bands at distances from the track.
 
     Parameters
@@ -90,7 +90,7 @@ def line_source_mobility(track, soil, distances, *, source_length: float = 30.0,
     multiplicity = np.where(y == 0, 1.0, 2.0)
     receivers = np.array([(xi, yi, depth) for xi in x for yi in y])
     data = transfer_mobility_dataset(track, soil, frequency, receivers, load=load,
-                                     tolerance=tolerance, cache=cache)
+                                     tolerance=tolerance)
     c = COMPONENTS.index(component)
     power = np.abs(data["mobility"].values[:, c, :]) ** 2          # (n_x * n_y, n_f)
     band_power = power.reshape(x.size, y.size, bands.index.size, n_per).mean(axis=-1)

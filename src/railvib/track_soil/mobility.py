@@ -1,8 +1,8 @@
-"""Track receptance and track–soil transfer mobilities: the public functions, with caching.
+"""Track receptance and track–soil transfer mobilities: the public functions.
 
-Orchestration only: inputs are validated here (one-line :class:`~railvib.errors.InputError`),
-the grids are built, the compiled kernels are called, and results are cached on disk by
-content hash (:mod:`railvib.cache`) as xarray Datasets.
+Inputs are validated here (one-line :class:`~railvib.errors.InputError`), the grids are built
+and the compiled kernels are called; nothing is cached here: the pipeline caches the results on
+disk by content hash (:mod:`railvib.pipeline.mobilities`).
 
 Accuracy
 --------
@@ -17,12 +17,9 @@ convergence tests bound (``accuracy_note`` attribute).
 
 from __future__ import annotations
 
-from dataclasses import asdict
-
 import numpy as np
 import xarray as xr
 
-from railvib.cache import Cache, cache_key
 from railvib.conventions import COMPONENTS
 from railvib.errors import InputError
 from railvib.soil.layers import SoilProfile
@@ -190,32 +187,16 @@ def _solve_mesh(track, soil, frequency, receivers, load, tolerance, n_e):
     return rail, disp, error[:, 0] / np.abs(rail), rel
 
 
-def _inputs(kind, track, soil, frequency, receivers, load, tolerance, n_element):
-    return cache_key(kind, {"track": {"type": type(track).__name__, **asdict(track)},
-                            "soil": None if soil is None else asdict(soil),
-                            "frequency": frequency, "receivers": receivers, "load": load,
-                            "tolerance": float(tolerance), "n_element": n_element})
-
-
-def _cache(cache):
-    if cache is True:
-        return Cache()
-    if cache is False or cache is None:
-        return None
-    return cache
-
-
 def _attrs(units, long_name):
     return {"units": units, "long_name": long_name}
 
 
 def transfer_mobility_dataset(track, soil, frequency, receivers, *, load: str = "both_rails",
-                              tolerance: float = 1e-3, n_element: int | None = None,
-                              cache=True) -> xr.Dataset:
-    """Transfer mobilities and track receptance as a labelled, cached dataset.
+                              tolerance: float = 1e-3, n_element: int | None = None
+                              ) -> xr.Dataset:
+    """Transfer mobilities and track receptance as a labelled dataset.
 
-    Parameters are those of :func:`transfer_mobility`; `cache` is True (the user cache),
-    False, or a :class:`railvib.cache.Cache`.
+    Parameters are those of :func:`transfer_mobility`.
 
     Returns
     -------
@@ -225,19 +206,13 @@ def transfer_mobility_dataset(track, soil, frequency, receivers, *, load: str = 
         (receiver, frequency) [-]; ``interface_elements`` (frequency); coordinates
         ``receiver_x``, ``receiver_y``, ``receiver_z`` [m]; attributes ``ky_relative_error``
         (the largest estimate), ``tolerance``, ``load``, ``n_element`` (the largest mesh),
-        ``accuracy_note`` and ``cache_key``.
+        ``accuracy_note``.
     """
     _check_track(track)
     _check_soil(soil, required=True)
     f = _check_frequency(frequency)
     _check_options(load, tolerance, n_element)
     r = _check_receivers(receivers, 0.5 * track.footprint_width)
-    store = _cache(cache)
-    key = _inputs("track_soil_mobility", track, soil, f, r, load, tolerance, n_element)
-    if store is not None:
-        hit = store.get(key)
-        if hit is not None:
-            return hit
     rail, disp, _, rel, counts = _solve(track, soil, f, r, load, tolerance, n_element)
     mobility = 2j * np.pi * f * disp
     data = xr.Dataset(
@@ -256,16 +231,12 @@ def transfer_mobility_dataset(track, soil, frequency, receivers, *, load: str = 
                 "receiver_y": ("receiver", r[:, 1], _attrs("m", "distance along the track")),
                 "receiver_z": ("receiver", r[:, 2], _attrs("m", "depth"))},
         attrs={"ky_relative_error": float(np.max(rel)), "tolerance": float(tolerance),
-               "load": load, "n_element": int(counts.max()), "accuracy_note": ACCURACY_NOTE,
-               "cache_key": key})
-    if store is not None:
-        store.put(key, data)
+               "load": load, "n_element": int(counts.max()), "accuracy_note": ACCURACY_NOTE})
     return data
 
 
 def transfer_mobility(track, soil, frequency, receivers, *, load: str = "both_rails",
-                      tolerance: float = 1e-3, n_element: int | None = None,
-                      cache=True) -> np.ndarray:
+                      tolerance: float = 1e-3, n_element: int | None = None) -> np.ndarray:
     """Velocity at receivers per unit harmonic force on the rails at y = 0.
 
     Parameters
@@ -288,8 +259,6 @@ def transfer_mobility(track, soil, frequency, receivers, *, load: str = "both_ra
         Interface elements (even), for every frequency; default per frequency, 8 per
         Rayleigh wavelength (estimated as 0.9 min C_s / f), at least 24, rounded up to a
         multiple of 8.
-    cache
-        True (user cache), False or a :class:`railvib.cache.Cache`.
 
     Returns
     -------
@@ -298,13 +267,12 @@ def transfer_mobility(track, soil, frequency, receivers, *, load: str = "both_ra
         exp(+iωt). The achieved accuracy is in :func:`transfer_mobility_dataset`.
     """
     data = transfer_mobility_dataset(track, soil, frequency, receivers, load=load,
-                                     tolerance=tolerance, n_element=n_element, cache=cache)
+                                     tolerance=tolerance, n_element=n_element)
     return data["mobility"].values
 
 
 def track_receptance(track, soil, frequency, *, load: str = "both_rails",
-                     tolerance: float = 1e-6, n_element: int | None = None,
-                     cache=True) -> np.ndarray:
+                     tolerance: float = 1e-6, n_element: int | None = None) -> np.ndarray:
     """Rail displacement at the load point per unit force on each loaded rail.
 
     Parameters
@@ -338,7 +306,7 @@ def track_receptance(track, soil, frequency, *, load: str = "both_rails",
     ...     sleeper_rotational_inertia=100.0, ballast_stiffness=2e8, ballast_damping=0.0,
     ...     ballast_width=3.0)
     >>> k = 1 / (0.6 / 1e8 + 0.6 / 1e8)                       # per rail: pad + half ballast
-    >>> r = track_receptance(t, None, [1e-3], cache=False)
+    >>> r = track_receptance(t, None, [1e-3])
     >>> bool(abs(r[0] / (1 / (2 * 2**0.5 * 5e6**0.25 * k**0.75)) - 1) < 1e-6)
     True
     """
@@ -346,22 +314,5 @@ def track_receptance(track, soil, frequency, *, load: str = "both_rails",
     _check_soil(soil, required=False)
     f = _check_frequency(frequency)
     _check_options(load, tolerance, n_element)
-    store = _cache(cache)
-    key = _inputs("track_receptance", track, soil, f, np.zeros((0, 3)), load, tolerance,
-                  n_element)
-    if store is not None:
-        hit = store.get(key)
-        if hit is not None:
-            return hit["track_receptance"].values
-    rail, _, rail_err, _, _ = _solve(track, soil, f, np.zeros((0, 3)), load, tolerance,
-                                     n_element)
-    if store is not None:
-        data = xr.Dataset(
-            {"track_receptance": (("frequency",), rail, _attrs("m/N", "track receptance")),
-             "ky_error_estimate": (("frequency",), rail_err,
-                                   _attrs("1", "estimated relative error of the k_y integral"))},
-            coords={"frequency": ("frequency", f, _attrs("Hz", "frequency"))},
-            attrs={"tolerance": float(tolerance), "load": load})
-        store.put(key, data)
+    rail, _, _, _, _ = _solve(track, soil, f, np.zeros((0, 3)), load, tolerance, n_element)
     return rail
-

@@ -34,12 +34,9 @@ z_r    receivers[:, 1]      receiver depth (z down)                           m
 
 from __future__ import annotations
 
-from dataclasses import asdict
-
 import numpy as np
 import xarray as xr
 
-from railvib.cache import cache_key
 from railvib.conventions import COMPONENTS
 from railvib.errors import InputError
 from railvib.track_soil import mobility as mob
@@ -95,8 +92,8 @@ def _wavenumber_transform(track, soil, frequency, receivers, wavenumber, load, n
 
 
 def transfer_mobility_wavenumber(track, soil, frequency, receivers, wavenumber, *,
-                                 load: str = "both_rails", n_element: int | None = None,
-                                 cache=True) -> xr.Dataset:
+                                 load: str = "both_rails", n_element: int | None = None
+                                 ) -> xr.Dataset:
     """Transfer mobilities in the wavenumber domain along the track (module docstring).
 
     Parameters
@@ -118,8 +115,6 @@ def transfer_mobility_wavenumber(track, soil, frequency, receivers, wavenumber, 
     n_element
         Interface elements (even); default per frequency as for
         :func:`~railvib.track_soil.transfer_mobility`.
-    cache
-        True (user cache), False or a :class:`railvib.cache.Cache`.
 
     Returns
     -------
@@ -129,8 +124,7 @@ def transfer_mobility_wavenumber(track, soil, frequency, receivers, wavenumber, 
         ``track_receptance_wavenumber`` (wavenumber, frequency) complex [m²/N], the loaded
         rail's ũ per unit force; ``interface_elements`` (frequency); coordinates
         ``receiver_x``, ``receiver_z`` [m], ``wavenumber`` [rad/m], ``frequency`` [Hz];
-        attributes ``load``, ``n_element`` (the largest mesh), ``accuracy_note``,
-        ``cache_key``.
+        attributes ``load``, ``n_element`` (the largest mesh), ``accuracy_note``.
 
     Examples
     --------
@@ -146,15 +140,6 @@ def transfer_mobility_wavenumber(track, soil, frequency, receivers, wavenumber, 
     mob._check_options(load, 1e-3, n_element)
     r = _check_receivers_xz(receivers, 0.5 * track.footprint_width)
     k = _check_wavenumber(wavenumber)
-    store = mob._cache(cache)
-    key = cache_key("track_soil_mobility_wavenumber",
-                    {"track": {"type": type(track).__name__, **asdict(track)},
-                     "soil": asdict(soil), "frequency": f, "receivers": r[:, [0, 2]],
-                     "wavenumber": k, "load": load, "n_element": n_element})
-    if store is not None:
-        hit = store.get(key)
-        if hit is not None:
-            return hit
     rail, field, counts = _wavenumber_transform(track, soil, f, r, k, load, n_element)
     mobility = 2j * np.pi * f * field
     attrs = mob._attrs
@@ -175,8 +160,5 @@ def transfer_mobility_wavenumber(track, soil, frequency, receivers, wavenumber, 
                 "receiver_z": ("receiver", r[:, 2], attrs("m", "depth"))},
         attrs={"load": load, "n_element": int(counts.max()),
                "accuracy_note": ("k_x grids, Green's-function tables and interface mesh as for "
-                                 "transfer_mobility: " + mob.ACCURACY_NOTE.split("; ", 1)[1]),
-               "cache_key": key})
-    if store is not None:
-        store.put(key, data)
+                                 "transfer_mobility: " + mob.ACCURACY_NOTE.split("; ", 1)[1])})
     return data

@@ -31,12 +31,12 @@ def _default_site():
 
 @check("consistency.foundation_fit")
 def foundation_fit() -> CheckResult:
-    from railvib.track import foundation_for_site, lumped_receptance
-    from railvib.track.fitting import FIT_FREQUENCIES
+    from railvib.pipeline import site_foundation
+    from railvib.track import FIT_FREQUENCIES, lumped_receptance
     from railvib.track_soil import track_receptance
 
     track, soil = _default_site()
-    foundation = foundation_for_site(track, soil)       # as railvib.dynamics calls it
+    foundation = site_foundation(track, soil)           # as the pipeline fits it
     target = track_receptance(track, soil, FIT_FREQUENCIES, load="both_rails")
     lumped = lumped_receptance(track, foundation, FIT_FREQUENCIES)
     epsilon = float(np.sqrt(np.sum(np.abs(lumped - target) ** 2)

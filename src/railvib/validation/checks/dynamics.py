@@ -77,16 +77,16 @@ def discrete_support_deflection() -> CheckResult:
 def moving_load_winkler() -> CheckResult:
     """A wheel moving slowly over a densely supported rail: Winkler steady state."""
     spacing, k_pad, k_ballast, speed = 0.05, 120e6, 240e6, 20.0
-    foundation = {"mass": 2.0, "stiffness": 2e12, "damping": 0.0, "coupling_stiffness": 0.0,
-                  "coupling_damping": 0.0}             # a stiff base: pad + ballast support
-    track = {"type": "ballasted", "rail_bending_stiffness": RAIL_EI,
-             "rail_mass_per_length": RAIL_MASS, "rail_loss_factor": 0.01,
-             "pad_stiffness": k_pad, "pad_damping": 2e3, "sleeper_mass": 2.0,
-             "sleeper_spacing": spacing, "ballast_stiffness": k_ballast,
-             "ballast_damping": 4e3, "ballast_mass": 0.0, "rail_crown_radius": 0.3}
+    foundation = Foundation(mass=2.0, stiffness=2e12, damping=0.0)  # a stiff base: pad + ballast
+    # one rail's share: half the sleeper, half the ballast (given per whole sleeper)
+    track = OneRailTrack(rail_bending_stiffness=RAIL_EI, rail_mass_per_length=RAIL_MASS,
+                         rail_loss_factor=0.01, pad_stiffness=k_pad, pad_damping=2e3,
+                         sleeper_mass=2.0 / 2, ballast_stiffness=k_ballast / 2,
+                         ballast_damping=4e3 / 2, ballast_mass=0.0, sleeper_spacing=spacing,
+                         rail_crown_radius=0.3, hertz_constant=None)
     ds = simulate("single_wheel", track, [], speed, foundation=foundation, time_step=2e-5,
                   track_start=-1.0, track_end=1.0, n_elements_per_bay=1, record_sleepers=[0.5])
-    k_seat = 1 / (1 / k_pad + 2 / k_ballast + 2 / foundation["stiffness"])
+    k_seat = 1 / (1 / k_pad + 2 / k_ballast + 2 / foundation.stiffness)
     winkler = {"foundation": k_seat / spacing, "bending_stiffness": RAIL_EI,
                "mass_per_length": RAIL_MASS, "speed": speed}
     force = float(ds.static_wheel_load[0])
@@ -195,7 +195,9 @@ def dipped_joint() -> CheckResult:
         Comparison("one degree of freedom: force history, max |error| / peak",
                    *_on_scale(exact, force[0], exact.max()), 2e-3, "N")]
     # the full model on the default track: P2 within the Jenkins formula's range
-    ds = simulate(wheel, None, [JOINT], SPEED_JOINT, track_start=-0.8, track_end=0.6)
+    track, foundation = ref.preset_passage_track()
+    ds = simulate(wheel, track, [JOINT], SPEED_JOINT, foundation=foundation, track_start=-0.8,
+                  track_end=0.6)
     t, f = ds.time.values, ds.contact_force[0].values
     P0 = float(ds.static_wheel_load[0])
     Kt = P0 / float(ds.rail_displacement[0, 0])        # static track stiffness under the wheel
@@ -253,10 +255,12 @@ def time_step_convergence() -> CheckResult:
     wheel = preset("single_wheel")
     defect = StepDown(height=0.002, position=0.0)
     speed = 30 / 3.6
-    dt0 = maximum_time_step(wheel, None, [defect], speed)
+    track, foundation = ref.preset_passage_track()
+    dt0 = maximum_time_step(wheel, track, [defect], speed)
     steps = dt0 / 2.0 ** np.arange(4)
-    peaks = np.array([float(simulate(wheel, None, [defect], speed, time_step=dt,
-                                     track_start=-0.6, track_end=0.3).contact_force.max())
+    peaks = np.array([float(simulate(wheel, track, [defect], speed, foundation=foundation,
+                                     time_step=dt, track_start=-0.6,
+                                     track_end=0.3).contact_force.max())
                       for dt in steps])
     change = np.abs(np.diff(peaks))
     orders = np.log2(change[:-1] / change[1:])

@@ -36,6 +36,21 @@ import numpy as np
 import scipy.integrate
 import scipy.optimize
 
+ESTIMATE_SOIL = "homogeneous_halfspace"
+"""Soil preset under the track of the dynamics checks, through Lysmer's analog."""
+
+
+def preset_passage_track():
+    """The track of the dynamics checks and tests: the default track preset (a
+    :class:`railvib.track_soil.BallastedTrack`) and a first estimate of its foundation, Lysmer's
+    analog on the homogeneous halfspace preset (:func:`railvib.track.lysmer_foundation`):
+    ``(track, foundation)``."""
+    from railvib.scenario import soil_preset, track_preset
+    from railvib.track import lysmer_foundation
+
+    track = track_preset()
+    return track, lysmer_foundation(track, soil_preset(ESTIMATE_SOIL).layers[0])
+
 
 def _field(length):
     """Transfer matrix of the state (w, w', w'', w''') along an unloaded beam of `length`."""

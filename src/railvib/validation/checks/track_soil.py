@@ -64,11 +64,11 @@ def _peaks(function, frequency):
 def rigid_base_receptance() -> CheckResult:
     track = _tram()
     frequency = np.geomspace(1.0, 2000.0, 150)
-    computed = track_receptance(track, None, frequency, tolerance=1e-9, cache=False)
+    computed = track_receptance(track, None, frequency, tolerance=1e-9)
     reference = beam_on_two_layer_support(track, frequency)
     grid = np.linspace(20.0, 800.0, 400)
     peaks_ref = _peaks(lambda f: beam_on_two_layer_support(track, f), grid)
-    peaks = _peaks(lambda f: track_receptance(track, None, f, tolerance=1e-9, cache=False),
+    peaks = _peaks(lambda f: track_receptance(track, None, f, tolerance=1e-9),
                    grid)
     rows = [compare_curve("max relative error of the receptance over 1–2000 Hz", reference,
                           computed, 1e-6, "m/N")]
@@ -120,7 +120,7 @@ def soil_only_limit() -> CheckResult:
     frequency = np.array([2.0, 4.0, 6.0, 8.0, 10.0])
     distance = np.array([15.0, 30.0])
     receivers = np.stack([distance, 0 * distance, 0 * distance], axis=1)
-    data = transfer_mobility_dataset(track, HALFSPACE, frequency, receivers, cache=False)
+    data = transfer_mobility_dataset(track, HALFSPACE, frequency, receivers)
     computed = data["mobility"].values[:, 2]
     half_width = 0.5 * track.footprint_width
     reference = 2.0 * spread_point_mobility(HALFSPACE, frequency, distance, half_width)
@@ -168,7 +168,7 @@ def convergence_ky() -> CheckResult:
     track = _tram()
     tolerances = np.array([1e-3, 1e-4, 1e-5, 1e-6])
     runs = [transfer_mobility_dataset(track, HALFSPACE, FREQUENCY_CONVERGENCE,
-                                      RECEIVERS_CONVERGENCE, tolerance=float(t), cache=False)
+                                      RECEIVERS_CONVERGENCE, tolerance=float(t))
             for t in (*tolerances, 1e-8)]
     finest = _responses(runs[-1])
     changes = np.array([_change(_responses(run), finest) for run in runs[:-1]])
@@ -198,7 +198,7 @@ def convergence_mesh() -> CheckResult:
     track = _tram()
     counts = np.array([24, 48, 96])          # 24: the default at these frequencies
     runs = [transfer_mobility_dataset(track, HALFSPACE, FREQUENCY_CONVERGENCE,
-                                      RECEIVERS_CONVERGENCE, n_element=int(n), cache=False)
+                                      RECEIVERS_CONVERGENCE, n_element=int(n))
             for n in counts]
     values = [_responses(run) for run in runs]
     limit = 2 * values[2] - values[1]          # Richardson: first order in 1/n

@@ -7,24 +7,34 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from railvib.errors import InputError
 from railvib.scenario import Scenario
 from railvib.scenario.defects import defect_location
 
+if TYPE_CHECKING:
+    from railvib.soil import SoilProfile
+    from railvib.track import Foundation
+    from railvib.track_soil import BallastedTrack, SlabTrack
+    from railvib.vehicle import Vehicle
+
 
 @dataclass
 class Models:
-    """The kernel objects of a scenario."""
+    """The kernel objects of a scenario: what every later step takes."""
 
-    soil: Any
-    track: Any
-    vehicle: Any
+    soil: SoilProfile
+    track: BallastedTrack | SlabTrack
+    vehicle: Vehicle
     defects: list
-    foundation: Any = None
+    """The defects (:mod:`railvib.contact`), in the scenario's order."""
+    foundation: Foundation | None = None
+    """The scenario's lumped foundation, or None: the ``foundation`` step fits it."""
     source_position: float = 0.0
+    """y [m] of the first located defect, where the fixed source acts."""
     notes: list[str] = field(default_factory=list)
+    """What the model set-up had to decide, for the run's warnings."""
 
 
 def build_models(scenario: Scenario, *, base_directory: str | Path | None = None) -> Models:

@@ -17,12 +17,16 @@ Modules:
 
 from __future__ import annotations
 
+from railvib._lazy import lazy_exports
 from railvib.contact.defects import Crossing, DippedWeld, Joint, RailDefect, Step, StepDown, StepUp
-from railvib.contact.hertz import contact_force, hertz_constant, linearized_contact_stiffness
 from railvib.contact.profiles import MeasuredProfile, Roughness
-from railvib.contact.trajectory import irregularities, wheel_centre_trajectory
 from railvib.contact.wheel_flat import WheelFlat
 from railvib.errors import InputError
+
+# the compiled Hertz law and the trajectory: on first use (railvib._lazy)
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "contact_force": "hertz", "hertz_constant": "hertz", "linearized_contact_stiffness": "hertz",
+    "irregularities": "trajectory", "wheel_centre_trajectory": "trajectory"})
 
 DEFECT_CLASSES = {cls.type: cls for cls in (StepUp, StepDown, Joint, DippedWeld, Crossing,
                                             WheelFlat, MeasuredProfile, Roughness)}

@@ -13,11 +13,14 @@ Modules, in the order of the method:
 ``plots``       figure of |mobility| against frequency
 """
 
-from railvib.soil.dispersion import rayleigh_dispersion
-from railvib.soil.green import CylindricalGreen, green_cartesian, green_wavenumber
+from railvib._lazy import lazy_exports
 from railvib.soil.layers import Layer, SoilProfile
-from railvib.soil.point_load import COMPONENTS, point_mobility
-from railvib.soil.rayleigh import halfspace_rayleigh_velocity
+
+# the compiled Green's functions: on first use (railvib._lazy)
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "rayleigh_dispersion": "dispersion", "CylindricalGreen": "green", "green_cartesian": "green",
+    "green_wavenumber": "green", "COMPONENTS": "point_load", "point_mobility": "point_load",
+    "halfspace_rayleigh_velocity": "rayleigh"})
 
 __all__ = [
     "COMPONENTS",

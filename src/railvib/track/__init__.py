@@ -12,13 +12,14 @@ Modules, in the order of the method:
 ``fitting``    the foundation fitted to a rail receptance (the 2.5D one of the same site)
 """
 
-from railvib.track.assembly import TrackModel, assemble_track, elements_per_bay
-from railvib.track.fitting import (
-    fit_foundation,
-    foundation_for_site,
-    lumped_receptance,
-)
+from railvib._lazy import lazy_exports
 from railvib.track.support import DEFAULT_TRACK, Foundation, OneRailTrack, lysmer_foundation
+
+# the compiled track matrices and the fitting: on first use (railvib._lazy)
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "TrackModel": "assembly", "assemble_track": "assembly", "elements_per_bay": "assembly",
+    "fit_foundation": "fitting", "foundation_for_site": "fitting",
+    "lumped_receptance": "fitting"})
 
 __all__ = [
     "DEFAULT_TRACK",

@@ -11,11 +11,14 @@ quadrature (k_x and adaptive k_y integrals) → mobility (public functions, cach
 line_source, plots; wavenumber (the mobilities in the k_y domain, for the moving source).
 """
 
-from railvib.track_soil.line_source import line_source_mobility
-from railvib.track_soil.mobility import track_receptance, transfer_mobility, transfer_mobility_dataset
-from railvib.track_soil.plots import plot_mobility
+from railvib._lazy import lazy_exports
 from railvib.track_soil.sections import BallastedTrack, SlabTrack, track_from_values
-from railvib.track_soil.wavenumber import transfer_mobility_wavenumber
+
+# the solvers import numba and scipy: on first use (railvib._lazy)
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "line_source_mobility": "line_source", "plot_mobility": "plots",
+    "track_receptance": "mobility", "transfer_mobility": "mobility",
+    "transfer_mobility_dataset": "mobility", "transfer_mobility_wavenumber": "wavenumber"})
 
 __all__ = ["BallastedTrack", "SlabTrack", "line_source_mobility", "plot_mobility",
            "track_from_values", "track_receptance", "transfer_mobility",

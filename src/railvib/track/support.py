@@ -24,6 +24,7 @@ import dataclasses
 import math
 
 from railvib.errors import InputError, NotImplementedStepError
+from railvib.quantities import check_quantities, quantity
 
 DEFAULT_TRACK = "ballasted_tram_54e1"
 """Track preset taken when no track is given."""
@@ -32,6 +33,9 @@ DEFAULT_TRACK = "ballasted_tram_54e1"
 @dataclasses.dataclass(frozen=True)
 class Foundation:
     """Coupled lumped-mass foundation, per whole sleeper (both rails).
+
+    Each value declares its unit, description and limits once (:mod:`railvib.quantities`); the
+    scenario section ``[track.foundation]`` takes them from here.
 
     Parameters
     ----------
@@ -51,23 +55,20 @@ class Foundation:
         Relative RMS error of the fitted rail receptance [-] (None unless fitted).
     """
 
-    mass: float
-    stiffness: float
-    damping: float
-    coupling_stiffness: float = 0.0
-    coupling_damping: float = 0.0
+    mass: float = quantity(unit="kg", gt=0,
+                           description="foundation mass m_f per whole sleeper (both rails)")
+    stiffness: float = quantity(unit="N/m", gt=0, description="direct stiffness k_f per sleeper")
+    damping: float = quantity(unit="N s/m", ge=0, description="direct damping d_f per sleeper")
+    coupling_stiffness: float = quantity(
+        0.0, unit="N/m", ge=0, description="coupling stiffness k_c between neighbouring masses")
+    coupling_damping: float = quantity(
+        0.0, unit="N s/m", ge=0, description="coupling damping d_c between neighbouring masses")
     source: str = "given"
-    fitting_error: float | None = None
+    fitting_error: float | None = quantity(
+        None, unit="-", ge=0, description="relative RMS error of the fitted rail receptance")
 
     def __post_init__(self) -> None:
-        for name, unit, strict in (("mass", "kg", True), ("stiffness", "N/m", True),
-                                   ("damping", "N s/m", False),
-                                   ("coupling_stiffness", "N/m", False),
-                                   ("coupling_damping", "N s/m", False)):
-            value = getattr(self, name)
-            if not math.isfinite(value) or value < 0 or (strict and value == 0):
-                raise InputError(f"foundation.{name}", value, "> 0" if strict else ">= 0",
-                                 unit=unit)
+        check_quantities(self, where="foundation")
 
     @classmethod
     def from_any(cls, value) -> Foundation:

@@ -6,6 +6,10 @@ measured. The 2.5D model smears them per metre of track (properties ``*_per_leng
 :math:`\bar k_p = k_p / d`, :math:`\bar c_p = c_p / d`, :math:`\bar k_b = k_b / d`, ... with d
 the sleeper (or fastening) spacing (paper section 2.2).
 
+Each field declares its unit, description and limits once, here (:mod:`railvib.quantities`);
+the scenario section takes them from these declarations, and the rules between fields (a
+sleeper longer than the gauge) are the ``__post_init__`` checks, which the scenario runs too.
+
 The scenario keys ``preset``, ``description``, ``type`` and ``foundation`` are not physics of
 the 2.5D model: :func:`track_from_values` ignores them (``type`` only picks the class).
 
@@ -34,50 +38,40 @@ m_sl    slab_mass_per_length        slab mass per metre                         
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import MISSING, dataclass, fields
 from typing import Any
 
 from railvib.errors import InputError
+from railvib.quantities import check_quantities, quantity
 
 __all__ = ["BallastedTrack", "SlabTrack", "track_from_values"]
 
 _NOT_PHYSICS = ("preset", "description", "type", "foundation")
 
 
-def _number(name: str, value: Any, unit: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise InputError(name, value, "a real number", unit=unit)
-    if not math.isfinite(value):
-        raise InputError(name, value, "finite", unit=unit)
-    return float(value)
+@dataclass(frozen=True, kw_only=True)
+class _Rails:
+    """The two rails on their pads: the fields every track type shares."""
 
-
-def _check(obj, rules: dict[str, tuple[str, str]]) -> None:
-    """Validate and convert to float every field named in `rules`: name -> (rule, unit)."""
-    for name, (rule, unit) in rules.items():
-        value = getattr(obj, name)
-        if value is None and rule == "> 0 or None":
-            continue
-        number = _number(name, value, unit)
-        ok = {"> 0": number > 0, ">= 0": number >= 0, "> 0 or None": number > 0,
-              "in [0, 1)": 0 <= number < 1}[rule]
-        if not ok:
-            raise InputError(name, value, rule, unit=unit)
-        object.__setattr__(obj, name, number)
-
-
-_RAIL_RULES = {
-    "rail_bending_stiffness": ("> 0", "N m^2"), "rail_mass_per_length": ("> 0", "kg/m"),
-    "rail_loss_factor": ("in [0, 1)", ""), "gauge": ("> 0", "m"),
-    "rail_crown_radius": ("> 0", "m"), "hertz_constant": ("> 0 or None", "N/m^1.5"),
-    "pad_stiffness": ("> 0", "N/m"), "pad_damping": (">= 0", "N s/m"),
-}
+    rail_bending_stiffness: float = quantity(
+        unit="N m^2", gt=0, description="bending stiffness E I of one rail")
+    rail_mass_per_length: float = quantity(unit="kg/m", gt=0, description="mass of one rail per metre")
+    rail_loss_factor: float = quantity(0.01, unit="-", ge=0, lt=1, description="loss factor of the rail")
+    # from 0.6 m narrow gauge to the 1.676 m broad gauge, with room on both sides
+    gauge: float = quantity(1.435, unit="m", gt=0.5, lt=2.0,
+                            description="distance between the rails (track gauge)")
+    rail_crown_radius: float = quantity(
+        0.3, unit="m", gt=0, description="transverse radius of the rail head crown (Hertz contact)")
+    hertz_constant: float | None = quantity(
+        None, unit="N/m^1.5", gt=0,
+        description="Hertz contact constant K_Hz; computed from the wheel and rail radii when absent")
+    pad_stiffness: float = quantity(unit="N/m", gt=0, description="stiffness of one rail pad (per rail seat)")
+    pad_damping: float = quantity(unit="N s/m", ge=0, description="viscous damping of one rail pad")
 
 
 @dataclass(frozen=True, kw_only=True)
-class BallastedTrack:
+class BallastedTrack(_Rails):
     """Two rails on pads on rigid sleepers (vertical and rocking motion) on a ballast bed.
 
     The ballast is a bed of distributed springs and dampers under the sleeper, with an optional
@@ -94,31 +88,21 @@ class BallastedTrack:
     200.0
     """
 
-    rail_bending_stiffness: float
-    rail_mass_per_length: float
-    pad_stiffness: float
-    pad_damping: float
-    sleeper_mass: float
-    sleeper_spacing: float
-    sleeper_length: float
-    sleeper_width: float
-    sleeper_rotational_inertia: float
-    ballast_stiffness: float
-    ballast_damping: float
-    ballast_width: float
-    ballast_mass: float = 0.0
-    rail_loss_factor: float = 0.01
-    gauge: float = 1.435
-    rail_crown_radius: float = 0.3
-    hertz_constant: float | None = None
+    sleeper_mass: float = quantity(unit="kg", gt=0, description="mass of one whole sleeper")
+    # 0.6-0.75 m in service; the limits keep a sleeper bay a bay, not a point or a span
+    sleeper_spacing: float = quantity(unit="m", gt=0.2, lt=2.0, description="distance between sleepers")
+    sleeper_length: float = quantity(unit="m", gt=0, description="length of a sleeper across the track")
+    sleeper_width: float = quantity(unit="m", gt=0, description="width of a sleeper along the track")
+    sleeper_rotational_inertia: float = quantity(
+        unit="kg m^2", ge=0, description="rocking inertia of one sleeper about the track axis")
+    ballast_stiffness: float = quantity(unit="N/m", gt=0, description="ballast stiffness under one sleeper")
+    ballast_damping: float = quantity(unit="N s/m", ge=0, description="ballast damping under one sleeper")
+    ballast_mass: float = quantity(0.0, unit="kg", ge=0, description="participating ballast mass per sleeper")
+    ballast_width: float = quantity(
+        unit="m", gt=0, description="width 2b of the ballast footprint on the soil")
 
     def __post_init__(self) -> None:
-        _check(self, {**_RAIL_RULES,
-                      "sleeper_mass": ("> 0", "kg"), "sleeper_spacing": ("> 0", "m"),
-                      "sleeper_length": ("> 0", "m"), "sleeper_width": ("> 0", "m"),
-                      "sleeper_rotational_inertia": (">= 0", "kg m^2"),
-                      "ballast_stiffness": ("> 0", "N/m"), "ballast_damping": (">= 0", "N s/m"),
-                      "ballast_mass": (">= 0", "kg"), "ballast_width": ("> 0", "m")})
+        check_quantities(self)
         if self.sleeper_length <= self.gauge:
             raise InputError("sleeper_length", self.sleeper_length,
                              f"must be > gauge = {self.gauge:g} m (the rails sit on the sleeper)",
@@ -174,7 +158,7 @@ class BallastedTrack:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SlabTrack:
+class SlabTrack(_Rails):
     """Two rails on pads (or a continuous elastomer) on a slab resting on the soil.
 
     The slab is an Euler–Bernoulli beam along the track (bending stiffness, mass, loss factor),
@@ -184,26 +168,17 @@ class SlabTrack:
     `fastening_spacing` metres of rail. Keyword-only parameters in SI units.
     """
 
-    rail_bending_stiffness: float
-    rail_mass_per_length: float
-    pad_stiffness: float
-    pad_damping: float
-    fastening_spacing: float
-    slab_bending_stiffness: float
-    slab_mass_per_length: float
-    slab_width: float
-    slab_loss_factor: float = 0.02
-    rail_loss_factor: float = 0.01
-    gauge: float = 1.435
-    rail_crown_radius: float = 0.3
-    hertz_constant: float | None = None
+    fastening_spacing: float = quantity(
+        unit="m", gt=0, lt=2.0,
+        description="distance between rail fastenings (for a continuous embedding: the length "
+                    "that pad_stiffness and pad_damping refer to)")
+    slab_bending_stiffness: float = quantity(unit="N m^2", gt=0, description="bending stiffness of the slab")
+    slab_mass_per_length: float = quantity(unit="kg/m", gt=0, description="mass of the slab per metre")
+    slab_loss_factor: float = quantity(0.02, unit="-", ge=0, lt=1, description="loss factor of the slab")
+    slab_width: float = quantity(unit="m", gt=0, description="width of the slab on the soil")
 
     def __post_init__(self) -> None:
-        _check(self, {**_RAIL_RULES,
-                      "fastening_spacing": ("> 0", "m"),
-                      "slab_bending_stiffness": ("> 0", "N m^2"),
-                      "slab_mass_per_length": ("> 0", "kg/m"),
-                      "slab_loss_factor": ("in [0, 1)", ""), "slab_width": ("> 0", "m")})
+        check_quantities(self)
         if self.slab_width <= self.gauge:
             raise InputError("slab_width", self.slab_width,
                              f"must be > gauge = {self.gauge:g} m (the rails sit on the slab)",

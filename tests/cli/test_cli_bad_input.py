@@ -49,9 +49,10 @@ CASES = {
                                                         if k != "compression_wave_velocity"},
                                                      "poisson_ratio": 0.5}]}),
                             "soil.layers[0].poisson_ratio = 0.5: must be < 0.5"),
-    "Cp below sqrt(2) Cs": (_set("soil", {"layers": [{**SOFT, "compression_wave_velocity": 200.0}]}),
-                            "soil.layers[0].compression_wave_velocity = 200 [m/s]: must be >= "
-                            "sqrt(2) x shear_wave_velocity = 212.1 m/s"),
+    # Poisson's ratio in (-1, 0.5), the kernel's limit, since the scenario takes it from there
+    "Cp below sqrt(4/3) Cs": (_set("soil", {"layers": [{**SOFT, "compression_wave_velocity": 160.0}]}),
+                              "soil.layers[0].compression_wave_velocity = 160 [m/s]: must be > "
+                              "1.155 x shear_wave_velocity = 173.2 m/s (Poisson's ratio in (-1, 0.5))"),
     "negative density": (_set("soil", {"layers": [SOFT, {**SOFT, "density": -1.0}]}),
                          "soil.layers[1].density = -1 [kg/m^3]: must be > 0"),
     "layer without thickness": (_set("soil", {"layers": [SOFT, SOFT]}),

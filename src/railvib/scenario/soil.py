@@ -11,45 +11,35 @@ import math
 from pydantic import Field, model_validator
 
 from railvib.errors import InputError
-from railvib.scenario.fields import Section, quantity
+from railvib.scenario.fields import Section, declared
+from railvib.soil.layers import POISSON_RATIO, Layer, SoilProfile, compression_wave_velocity
 
 
 class LayerSection(Section):
     """One soil layer; the last layer of the profile is the halfspace."""
 
-    thickness: float | None = quantity(
-        None, unit="m", gt=0,
-        description="layer thickness; ignored (may be omitted) for the last layer, the halfspace")
-    shear_wave_velocity: float = quantity(unit="m/s", gt=0, description="shear wave speed Cs")
-    compression_wave_velocity: float | None = quantity(
-        None, unit="m/s", gt=0,
-        description="compression wave speed Cp; give it or poisson_ratio, not both")
-    poisson_ratio: float | None = quantity(
-        None, unit="-", ge=0, lt=0.5,
-        description="Poisson's ratio, an alternative to compression_wave_velocity")
-    density: float = quantity(unit="kg/m^3", gt=0, description="mass density")
-    shear_damping_ratio: float = quantity(
-        0.02, unit="-", ge=0, lt=1, description="hysteretic damping ratio of shear waves")
-    compression_damping_ratio: float | None = quantity(
-        None, unit="-", ge=0, lt=1,
-        description="hysteretic damping ratio of compression waves; same as shear when absent")
+    thickness: float | None = declared(
+        Layer, "thickness", default=None,
+        note="ignored (may be omitted) for the last layer, the halfspace")
+    shear_wave_velocity: float = declared(Layer, "shear_wave_velocity")
+    compression_wave_velocity: float | None = declared(
+        Layer, "compression_wave_velocity", default=None, note="give it or poisson_ratio, not both")
+    poisson_ratio: float | None = declared(
+        POISSON_RATIO, default=None, note="an alternative to compression_wave_velocity")
+    density: float = declared(Layer, "density")
+    # a typical small-strain damping of soils; the kernel's Layer defaults to none
+    shear_damping_ratio: float = declared(Layer, "shear_damping_ratio", default=0.02)
+    compression_damping_ratio: float | None = declared(Layer, "compression_damping_ratio")
 
     @model_validator(mode="after")
     def _compression_speed(self) -> LayerSection:
-        cs = self.shear_wave_velocity
         if self.compression_wave_velocity is not None and self.poisson_ratio is not None:
             raise InputError("poisson_ratio", self.poisson_ratio,
                              "is given together with compression_wave_velocity: give only one")
         if self.compression_wave_velocity is None and self.poisson_ratio is None:
             raise InputError("compression_wave_velocity", ...,
                              "is required (or give poisson_ratio)", unit="m/s")
-        if self.compression_wave_velocity is not None:
-            limit = math.sqrt(2.0) * cs
-            if self.compression_wave_velocity < limit:
-                raise InputError(
-                    "compression_wave_velocity", self.compression_wave_velocity,
-                    f"must be >= sqrt(2) x shear_wave_velocity = {limit:.1f} m/s "
-                    "(Poisson's ratio 0 to 0.5)", unit="m/s")
+        self.to_model()  # the rules between fields (C_p against C_s) are the kernel layer's
         return self
 
     @property
@@ -57,8 +47,16 @@ class LayerSection(Section):
         """Compression wave speed [m/s], from Cp or from Poisson's ratio."""
         if self.compression_wave_velocity is not None:
             return self.compression_wave_velocity
-        nu = self.poisson_ratio
-        return self.shear_wave_velocity * math.sqrt(2.0 * (1.0 - nu) / (1.0 - 2.0 * nu))
+        return compression_wave_velocity(self.shear_wave_velocity, self.poisson_ratio)
+
+    def to_model(self) -> Layer:
+        """The kernel object, :class:`railvib.soil.Layer` (SI, frozen); a missing thickness is
+        the halfspace's, infinite."""
+        return Layer(thickness=self.thickness if self.thickness is not None else math.inf,
+                     shear_wave_velocity=self.shear_wave_velocity,
+                     compression_wave_velocity=self.cp, density=self.density,
+                     shear_damping_ratio=self.shear_damping_ratio,
+                     compression_damping_ratio=self.compression_damping_ratio)
 
 
 class SoilSection(Section):
@@ -79,14 +77,4 @@ class SoilSection(Section):
 
     def to_model(self):
         """The kernel object, :class:`railvib.soil.SoilProfile` (SI, frozen)."""
-        from railvib.soil import Layer, SoilProfile
-
-        layers = [
-            Layer(thickness=layer.thickness if layer.thickness is not None else math.inf,
-                  shear_wave_velocity=layer.shear_wave_velocity,
-                  compression_wave_velocity=layer.cp, density=layer.density,
-                  shear_damping_ratio=layer.shear_damping_ratio,
-                  compression_damping_ratio=layer.compression_damping_ratio)
-            for layer in self.layers
-        ]
-        return SoilProfile(tuple(layers))
+        return SoilProfile(tuple(layer.to_model() for layer in self.layers))

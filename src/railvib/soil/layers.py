@@ -31,36 +31,65 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from railvib.errors import InputError
+from railvib.quantities import Quantity, check_quantities, quantity
 
-__all__ = ["KernelProfile", "Layer", "SoilProfile", "discretize"]
+__all__ = ["POISSON_RATIO", "KernelProfile", "Layer", "SoilProfile", "compression_wave_velocity",
+           "discretize", "poisson_ratio"]
 
-_MIN_SPEED_RATIO_SQUARED = 4.0 / 3.0  # (C_p/C_s)^2 > 4/3  <=>  Poisson's ratio > -1
+POISSON_RATIO = Quantity(unit="-", gt=-1.0, lt=0.5, description="Poisson's ratio")
+"""Poisson's ratio ν of an isotropic elastic solid: in (-1, 0.5), where both the bulk and the
+shear modulus are positive (a stable material). A layer's C_p/C_s must give a ν in this range."""
 
 
-def _finite_number(field: str, value: Any, unit: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
-        raise InputError(field, value, "a real number", unit=unit)
-    return float(value)
+def poisson_ratio(shear_wave_velocity: float, compression_wave_velocity: float) -> float:
+    """Poisson's ratio ν = (r² − 2) / (2 (r² − 1)), r = C_p/C_s [-], of wave speeds [m/s].
+
+    >>> round(poisson_ratio(100.0, 100.0 * 3**0.5), 12)   # C_p = sqrt(3) C_s: ν = 1/4
+    0.25
+    """
+    r2 = (compression_wave_velocity / shear_wave_velocity) ** 2
+    return (r2 - 2.0) / (2.0 * (r2 - 1.0))
+
+
+def compression_wave_velocity(shear_wave_velocity: float, poisson_ratio: float) -> float:
+    """C_p = C_s sqrt(2 (1 − ν) / (1 − 2ν)) [m/s], from C_s [m/s] and ν [-] in
+    :data:`POISSON_RATIO` (an :class:`~railvib.errors.InputError` naming ``poisson_ratio``
+    otherwise).
+
+    >>> round(compression_wave_velocity(100.0, 1 / 3), 9)   # ν = 1/3: C_p = 2 C_s
+    200.0
+    """
+    return shear_wave_velocity * _speed_ratio(POISSON_RATIO.check("poisson_ratio", poisson_ratio))
+
+
+def _speed_ratio(nu: float) -> float:
+    """C_p/C_s of Poisson's ratio ν (also at the bounds of :data:`POISSON_RATIO`)."""
+    return math.sqrt(2.0 * (1.0 - nu) / (1.0 - 2.0 * nu))
 
 
 @dataclass(frozen=True)
 class Layer:
     """One horizontal soil layer (or, last in a profile, the halfspace).
 
+    Each parameter declares its unit, description and limits once, in the field declarations
+    below (:mod:`railvib.quantities`); the scenario's ``[[soil.layers]]`` tables take them from
+    there.
+
     Parameters
     ----------
     thickness
-        Layer thickness [m], > 0 (``math.inf`` is allowed; ignored for the halfspace).
+        Layer thickness [m] (``math.inf`` is allowed; ignored for the halfspace).
     shear_wave_velocity
-        Shear wave velocity C_s [m/s], > 0.
+        Shear wave velocity C_s [m/s].
     compression_wave_velocity
-        Compression wave velocity C_p [m/s]; (C_p/C_s)^2 > 4/3, i.e. Poisson's ratio in (-1, 0.5).
+        Compression wave velocity C_p [m/s]; with C_s it must give a Poisson's ratio that
+        :data:`POISSON_RATIO` allows.
     density
-        Mass density [kg/m^3], > 0.
+        Mass density [kg/m^3].
     shear_damping_ratio
-        Hysteretic damping ratio of S waves β_s [-], in [0, 1).
+        Hysteretic damping ratio of S waves β_s [-].
     compression_damping_ratio
-        Hysteretic damping ratio of P waves β_p [-], in [0, 1); ``None`` means the same as β_s.
+        Hysteretic damping ratio of P waves β_p [-]; ``None`` means the same as β_s.
 
     Examples
     --------
@@ -69,51 +98,34 @@ class Layer:
     (0.3333, 0.03)
     """
 
-    thickness: float
-    shear_wave_velocity: float
-    compression_wave_velocity: float
-    density: float
-    shear_damping_ratio: float = 0.0
-    compression_damping_ratio: float | None = None
+    thickness: float = quantity(unit="m", gt=0, finite=False, description="layer thickness")
+    shear_wave_velocity: float = quantity(unit="m/s", gt=0, description="shear wave speed Cs")
+    compression_wave_velocity: float = quantity(
+        unit="m/s", gt=0, description="compression wave speed Cp")
+    density: float = quantity(unit="kg/m^3", gt=0, description="mass density")
+    shear_damping_ratio: float = quantity(
+        0.0, unit="-", ge=0, lt=1, description="hysteretic damping ratio of shear waves")
+    compression_damping_ratio: float | None = quantity(
+        None, unit="-", ge=0, lt=1,
+        description="hysteretic damping ratio of compression waves; same as shear when absent")
 
     def __post_init__(self) -> None:
-        h = _finite_number("thickness", self.thickness, "m")
-        if not h > 0.0:
-            raise InputError("thickness", self.thickness, "> 0", unit="m")
-        speeds = {}
-        for name in ("shear_wave_velocity", "compression_wave_velocity"):
-            value = _finite_number(name, getattr(self, name), "m/s")
-            if not (value > 0.0 and math.isfinite(value)):
-                raise InputError(name, getattr(self, name), "> 0 and finite", unit="m/s")
-            speeds[name] = value
-        cs, cp = speeds["shear_wave_velocity"], speeds["compression_wave_velocity"]
-        if not (cp / cs) ** 2 > _MIN_SPEED_RATIO_SQUARED:
+        check_quantities(self)
+        cs, cp = self.shear_wave_velocity, self.compression_wave_velocity
+        if cp <= cs or not POISSON_RATIO.admits(poisson_ratio(cs, cp)):
+            # ν rises with r = C_p/C_s from -1 at r² = 4/3 to 0.5 as r -> inf (pole at r = 1)
+            lowest = _speed_ratio(POISSON_RATIO.lower)
             raise InputError(
-                "compression_wave_velocity", self.compression_wave_velocity,
-                f"> sqrt(4/3) * shear_wave_velocity = {math.sqrt(4 / 3) * cs:.6g} "
-                "(Poisson's ratio in (-1, 0.5))", unit="m/s")
-        rho = _finite_number("density", self.density, "kg/m^3")
-        if not (rho > 0.0 and math.isfinite(rho)):
-            raise InputError("density", self.density, "> 0 and finite", unit="kg/m^3")
-        beta_s = _finite_number("shear_damping_ratio", self.shear_damping_ratio, "")
-        if not 0.0 <= beta_s < 1.0:
-            raise InputError("shear_damping_ratio", self.shear_damping_ratio, "in [0, 1)")
-        beta_p = beta_s if self.compression_damping_ratio is None else _finite_number(
-            "compression_damping_ratio", self.compression_damping_ratio, "")
-        if not 0.0 <= beta_p < 1.0:
-            raise InputError("compression_damping_ratio", self.compression_damping_ratio,
-                             "in [0, 1)")
-        for name, value in (("thickness", h), ("shear_wave_velocity", cs),
-                            ("compression_wave_velocity", cp), ("density", rho),
-                            ("shear_damping_ratio", beta_s),
-                            ("compression_damping_ratio", beta_p)):
-            object.__setattr__(self, name, value)
+                "compression_wave_velocity", cp,
+                f"must be > {lowest:.4g} x shear_wave_velocity = {lowest * cs:.1f} m/s "
+                f"(Poisson's ratio {POISSON_RATIO.allowed})", unit="m/s")
+        if self.compression_damping_ratio is None:
+            object.__setattr__(self, "compression_damping_ratio", self.shear_damping_ratio)
 
     @property
     def poisson_ratio(self) -> float:
-        """Poisson's ratio ν = (r² − 2) / (2 (r² − 1)), r = C_p/C_s [-]."""
-        r2 = (self.compression_wave_velocity / self.shear_wave_velocity) ** 2
-        return (r2 - 2.0) / (2.0 * (r2 - 1.0))
+        """Poisson's ratio ν of C_s and C_p [-] (:func:`poisson_ratio`)."""
+        return poisson_ratio(self.shear_wave_velocity, self.compression_wave_velocity)
 
     @property
     def shear_modulus(self) -> float:
@@ -223,6 +235,9 @@ class KernelProfile(NamedTuple):
     depth_nodes: tuple[int, ...]  # node index of each requested depth
 
 
+_DEPTH = Quantity(unit="m", ge=0, description="depth below the ground surface")
+
+
 def discretize(soil: SoilProfile, depths: Sequence[float] = (),
                *, names: Sequence[str] | None = None) -> KernelProfile:
     """Kernel arrays of `soil`, with an interface added at each of `depths` [m].
@@ -234,10 +249,7 @@ def discretize(soil: SoilProfile, depths: Sequence[float] = (),
     names = list(names) if names is not None else [f"depths[{i}]" for i in range(len(depths))]
     wanted = []
     for name, depth in zip(names, depths, strict=True):
-        value = _finite_number(name, depth, "m")
-        if not (value >= 0.0 and math.isfinite(value)):
-            raise InputError(name, depth, ">= 0 and finite", unit="m")
-        wanted.append(value)
+        wanted.append(_DEPTH.check(name, depth))
     tops = soil.interface_depths
     scale = max(1.0, float(tops[-1]), *wanted) if wanted else max(1.0, float(tops[-1]))
     tolerance = 1e-12 * scale

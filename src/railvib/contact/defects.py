@@ -1,11 +1,12 @@
 r"""Local rail defects as rail-head profiles: steps, joints, dipped welds, crossings.
 
 Each defect is a small frozen object with its parameters in SI units (the field names of the
-scenario, :mod:`railvib.scenario.defects`). A rail defect gives the **height of the rail head**
-:math:`h(y)` [m, positive up, as measured] at positions y along the track; the wheel rolls on
-its upper envelope (:mod:`.trajectory`), so that it meets a step up at the edge. A crossing gives
-the wheel-centre dip directly (the transfer from the wing rail to the nose) and a factor on the
-rail support stiffness.
+scenario, :mod:`railvib.scenario.defects`); each parameter declares its unit, description and
+limits once (:mod:`railvib.quantities`), and the scenario takes them from here. A rail defect
+gives the **height of the rail head** :math:`h(y)` [m, positive up, as measured] at positions y
+along the track; the wheel rolls on its upper envelope (:mod:`.trajectory`), so that it meets a
+step up at the edge. A crossing gives the wheel-centre dip directly (the transfer from the wing
+rail to the nose) and a factor on the rail support stiffness.
 
 Notation
 --------
@@ -22,27 +23,25 @@ L      length            length of a dip or of a crossing's transfer    m
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
 from railvib.errors import InputError
+from railvib.quantities import check_quantities, quantity
 
 GAP_DEPTH = 0.05
 """Depth [m] given to the rail head in a joint gap: deeper than a wheel can reach into a gap of
 up to 0.1 m (g²/(8R) < 4 mm for R > 0.3 m), so the wheel bridges it on the rail ends."""
 
 
-def check(name: str, value: float, allowed: str, *, unit: str, low=None, high=None,
-          strict_low=False) -> float:
-    """`value` as float, or an :class:`InputError` naming `name` when out of bounds."""
-    v = float(value)
-    bad = not math.isfinite(v)
-    bad |= low is not None and (v <= low if strict_low else v < low)
-    bad |= high is not None and v > high
-    if bad:
-        raise InputError(name, v, allowed, unit=unit)
-    return v
+def _height(description: str):
+    """A height or depth on the rail head [m], above zero and at most 5 cm: beyond the height
+    of a wheel flange (about 3 cm), so a value in millimetres typed as metres is refused."""
+    return quantity(unit="m", gt=0, le=0.05, description=description)
+
+
+def _position():
+    return quantity(0.0, unit="m", description="position along the track, y")
 
 
 class RailDefect:
@@ -76,13 +75,12 @@ class RailDefect:
 class StepUp(RailDefect):
     """A step up of `height` [m] on the rail head at `position` [m]: the rail is higher after."""
 
-    height: float
-    position: float = 0.0
+    height: float = _height("height of the step")
+    position: float = _position()
     type = "step_up"
 
     def __post_init__(self):
-        check("defect.height", self.height, "in (0, 0.05]", unit="m", low=0, high=0.05,
-              strict_low=True)
+        check_quantities(self, where="defect")
 
     def rail_height(self, y):
         return np.where(np.asarray(y, dtype=float) >= self.position, self.height, 0.0)
@@ -92,13 +90,12 @@ class StepUp(RailDefect):
 class StepDown(RailDefect):
     """A step down of `height` [m] at `position` [m]: the rail is lower after it."""
 
-    height: float
-    position: float = 0.0
+    height: float = _height("height of the step")
+    position: float = _position()
     type = "step_down"
 
     def __post_init__(self):
-        check("defect.height", self.height, "in (0, 0.05]", unit="m", low=0, high=0.05,
-              strict_low=True)
+        check_quantities(self, where="defect")
 
     def rail_height(self, y):
         return np.where(np.asarray(y, dtype=float) >= self.position, -self.height, 0.0)
@@ -121,23 +118,21 @@ class Joint(RailDefect):
     `dip_angle_after` [rad] at the gap, each bent over `dip_length` [m] as a parabola
     (h = -α s²/(2 L) at the distance L - s from the end, slope α at the end, depth α L / 2)."""
 
-    gap: float = 0.005
-    height_mismatch: float = 0.0
-    dip_angle_before: float = 0.0
-    dip_angle_after: float = 0.0
-    dip_length: float = 0.5
-    position: float = 0.0
+    gap: float = quantity(0.005, unit="m", ge=0, le=0.1, description="gap between the rail ends")
+    height_mismatch: float = quantity(
+        0.0, unit="m", ge=-0.05, le=0.05,
+        description="height of the rail end after the gap minus the one before")
+    dip_angle_before: float = quantity(
+        0.0, unit="rad", ge=0, le=0.1, description="dip angle of the rail end before the gap")
+    dip_angle_after: float = quantity(
+        0.0, unit="rad", ge=0, le=0.1, description="dip angle of the rail end after the gap")
+    dip_length: float = quantity(
+        0.5, unit="m", gt=0, le=5, description="length over which each dipped rail end bends")
+    position: float = _position()
     type = "joint"
 
     def __post_init__(self):
-        check("defect.gap", self.gap, "in [0, 0.1]", unit="m", low=0, high=0.1)
-        check("defect.height_mismatch", abs(self.height_mismatch), "in [-0.05, 0.05]",
-              unit="m", high=0.05)
-        for name in ("dip_angle_before", "dip_angle_after"):
-            check(f"defect.{name}", getattr(self, name), "in [0, 0.1]", unit="rad", low=0,
-                  high=0.1)
-        check("defect.dip_length", self.dip_length, "in (0, 5]", unit="m", low=0, high=5,
-              strict_low=True)
+        check_quantities(self, where="defect")
 
     def rail_height(self, y):
         y = np.asarray(y, dtype=float)
@@ -160,16 +155,13 @@ class DippedWeld(RailDefect):
     """A cosine dip of `depth` [m] and `length` [m] centred at `position` [m]:
     h = -(depth/2)(1 + cos(2π (y - y_d)/length)) for |y - y_d| < length/2."""
 
-    depth: float
-    length: float
-    position: float = 0.0
+    depth: float = _height("depth of the dip")
+    length: float = quantity(unit="m", gt=0, le=10, description="length of the dip")
+    position: float = _position()
     type = "dipped_weld"
 
     def __post_init__(self):
-        check("defect.depth", self.depth, "in (0, 0.05]", unit="m", low=0, high=0.05,
-              strict_low=True)
-        check("defect.length", self.length, "in (0, 10]", unit="m", low=0, high=10,
-              strict_low=True)
+        check_quantities(self, where="defect")
 
     def rail_height(self, y):
         s = np.asarray(y, dtype=float) - self.position
@@ -191,22 +183,18 @@ class Crossing(RailDefect):
     on `position` are `support_stiffness_factor` times stiffer.
     """
 
-    depth: float
-    length: float = 0.4
-    support_stiffness_factor: float = 1.0
-    support_length: float = 3.0
-    position: float = 0.0
+    depth: float = _height("depth of the wheel-centre dip during the transfer")
+    length: float = quantity(0.4, unit="m", gt=0, le=5, description="length of the transfer zone")
+    support_stiffness_factor: float = quantity(
+        1.0, unit="-", gt=0, le=100,
+        description="factor on the rail support stiffness over the crossing")
+    support_length: float = quantity(
+        3.0, unit="m", ge=0, le=50, description="length of track with the changed support")
+    position: float = _position()
     type = "crossing"
 
     def __post_init__(self):
-        check("defect.depth", self.depth, "in (0, 0.05]", unit="m", low=0, high=0.05,
-              strict_low=True)
-        check("defect.length", self.length, "in (0, 5]", unit="m", low=0, high=5,
-              strict_low=True)
-        check("defect.support_stiffness_factor", self.support_stiffness_factor, "in (0, 100]",
-              unit="-", low=0, high=100, strict_low=True)
-        check("defect.support_length", self.support_length, "in [0, 50]", unit="m", low=0,
-              high=50)
+        check_quantities(self, where="defect")
 
     def centre_offset(self, y):
         s = np.abs(np.asarray(y, dtype=float) - self.position) / (self.length / 2)

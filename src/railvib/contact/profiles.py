@@ -29,8 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-from railvib.contact.defects import RailDefect, check
+from railvib.contact.defects import RailDefect
 from railvib.errors import FileError, InputError
+from railvib.quantities import check_quantities, quantity
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,10 +41,11 @@ class MeasuredProfile(RailDefect):
     heights continue (no artificial step). A header line is allowed."""
 
     file: str
-    position: float = 0.0
+    position: float = quantity(0.0, unit="m", description="position along the track, y")
     type = "measured_profile"
 
     def __post_init__(self):
+        check_quantities(self, where="defect")
         path = Path(self.file)
         try:
             text = path.read_text()
@@ -79,23 +81,19 @@ class Roughness(RailDefect):
     """Random roughness of PSD `level` (k/1 rad/m)^-`exponent` [m^3/rad] between
     `wavelength_min` and `wavelength_max` [m], with random phases from `seed`."""
 
-    level: float
-    exponent: float = 3.0
-    wavelength_min: float = 0.01
-    wavelength_max: float = 10.0
-    seed: int = 0
+    level: float = quantity(unit="m^3/rad", gt=0, description="one-sided PSD at k_ref = 1 rad/m")
+    exponent: float = quantity(3.0, unit="-", ge=0, le=6, description="exponent of the power law")
+    wavelength_min: float = quantity(0.01, unit="m", gt=0, description="shortest wavelength")
+    wavelength_max: float = quantity(10.0, unit="m", gt=0, description="longest wavelength")
+    seed: int = quantity(0, unit="-", ge=0, integer=True,
+                         description="seed of the random phases, so runs repeat")
     type = "roughness"
 
     def __post_init__(self):
-        check("defect.level", self.level, "> 0", unit="m^3/rad", low=0, strict_low=True)
-        check("defect.exponent", self.exponent, "in [0, 6]", unit="-", low=0, high=6)
-        check("defect.wavelength_min", self.wavelength_min, "> 0", unit="m", low=0,
-              strict_low=True)
+        check_quantities(self, where="defect")
         if self.wavelength_max <= self.wavelength_min:
             raise InputError("defect.wavelength_max", self.wavelength_max,
-                             f"> wavelength_min = {self.wavelength_min:g}", unit="m")
-        if int(self.seed) != self.seed or self.seed < 0:
-            raise InputError("defect.seed", self.seed, ">= 0")
+                             f"must be > wavelength_min = {self.wavelength_min:g} m", unit="m")
 
     def psd(self, wavenumber):
         """S(k) [m^3/rad] at `wavenumber` k [rad/m]."""

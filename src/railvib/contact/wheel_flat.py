@@ -32,8 +32,8 @@ import math
 
 import numpy as np
 
-from railvib.contact.defects import check
 from railvib.errors import InputError
+from railvib.quantities import check_quantities, quantity
 
 
 @dataclasses.dataclass(frozen=True)
@@ -42,27 +42,25 @@ class WheelFlat:
     one), ``shape`` ``"new"`` or ``"rounded"``, whose centre meets the rail first when that
     wheel is at `first_impact` [m], then once per revolution after it."""
 
-    wheel: int = 1
-    length: float | None = None
-    depth: float | None = None
+    wheel: int = quantity(1, unit="-", ge=1, integer=True,
+                          description="number of the wheel with the flat, 1 = leading")
+    length: float | None = quantity(None, unit="m", gt=0, le=0.2, description="chord length of the flat")
+    depth: float | None = quantity(None, unit="m", gt=0, le=0.01, description="depth of the flat")
     shape: str = "rounded"
-    first_impact: float = 0.0
+    first_impact: float = quantity(
+        0.0, unit="m", description="position along the track of the first impact, y")
     type = "wheel_flat"
 
+    SHAPES = ("new", "rounded")
+    """The shapes of a flat: new (sharp edges) or rounded (worn)."""
+
     def __post_init__(self):
+        check_quantities(self, where="defect")
         if (self.length is None) == (self.depth is None):
             raise InputError("defect.length", self.length, "give exactly one of length and depth",
                              unit="m")
-        if self.length is not None:
-            check("defect.length", self.length, "in (0, 0.2]", unit="m", low=0, high=0.2,
-                  strict_low=True)
-        if self.depth is not None:
-            check("defect.depth", self.depth, "in (0, 0.01]", unit="m", low=0, high=0.01,
-                  strict_low=True)
-        if self.shape not in ("new", "rounded"):
-            raise InputError("defect.shape", self.shape, "one of: new, rounded")
-        if int(self.wheel) != self.wheel or self.wheel < 1:
-            raise InputError("defect.wheel", self.wheel, ">= 1")
+        if self.shape not in self.SHAPES:
+            raise InputError("defect.shape", self.shape, "one of: " + ", ".join(self.SHAPES))
 
     def chord_and_depth(self, wheel_radius: float) -> tuple[float, float]:
         """Chord length and depth [m] on a wheel of `wheel_radius` [m]."""

@@ -2,7 +2,9 @@
 
 Positions are along the track, y [m], in the same frame as the receivers. Rail defects act through
 the trajectory of the wheel centre over the rail profile; wheel defects repeat with the wheel
-circumference. The geometry models themselves live in :mod:`railvib.contact`.
+circumference. The geometry models themselves live in :mod:`railvib.contact`, and so do the
+units, descriptions and limits of their fields and the rules between them: each section below
+takes its fields from the kernel class of the same name and builds that class once to check it.
 """
 
 from __future__ import annotations
@@ -11,110 +13,109 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
+from railvib.contact import defects as rail
+from railvib.contact import from_scenario, profiles
+from railvib.contact.wheel_flat import WheelFlat as WheelFlatModel
 from railvib.errors import InputError
-from railvib.scenario.fields import Section, quantity
-
-_HEIGHT = {"unit": "m", "gt": 0, "le": 0.05}
+from railvib.scenario.fields import Section, declared
 
 
-class _RailDefect(Section):
-    position: float = quantity(0.0, unit="m", description="position along the track, y")
+class _Defect(Section):
+    @model_validator(mode="after")
+    def _kernel_checks(self):
+        """The rules between fields (exactly one of a flat's length and depth, ...) live in the
+        kernel dataclass; building it here reports them at the scenario's field paths."""
+        self.to_model()
+        return self
+
+    def to_model(self):
+        """The kernel object of :mod:`railvib.contact` (SI, frozen)."""
+        try:
+            return from_scenario(self)
+        except InputError as error:  # the kernel names fields "defect.NAME"; the path adds it
+            raise InputError(error.field.removeprefix("defect."), error.value, error.allowed,
+                             unit=error.unit) from None
 
 
-class StepUp(_RailDefect):
+class StepUp(_Defect):
     """A step up on the rail head: the wheel meets the edge."""
 
+    position: float = declared(rail.StepUp, "position")
     type: Literal["step_up"]
-    height: float = quantity(description="height of the step", **_HEIGHT)
+    height: float = declared(rail.StepUp, "height")
 
 
-class StepDown(_RailDefect):
+class StepDown(_Defect):
     """A step down on the rail head: the wheel drops."""
 
+    position: float = declared(rail.StepDown, "position")
     type: Literal["step_down"]
-    height: float = quantity(description="height of the step", **_HEIGHT)
+    height: float = declared(rail.StepDown, "height")
 
 
-class Joint(_RailDefect):
+class Joint(_Defect):
     """A rail joint: a gap, a height mismatch and dip angles of the rail ends."""
 
+    position: float = declared(rail.Joint, "position")
     type: Literal["joint"]
-    gap: float = quantity(0.005, unit="m", ge=0, le=0.1, description="gap between the rail ends")
-    height_mismatch: float = quantity(
-        0.0, unit="m", ge=-0.05, le=0.05,
-        description="height of the rail end after the gap minus the one before")
-    dip_angle_before: float = quantity(
-        0.0, unit="rad", ge=0, le=0.1, description="dip angle of the rail end before the gap")
-    dip_angle_after: float = quantity(
-        0.0, unit="rad", ge=0, le=0.1, description="dip angle of the rail end after the gap")
-    dip_length: float = quantity(
-        0.5, unit="m", gt=0, le=5, description="length over which each dipped rail end bends")
+    gap: float = declared(rail.Joint, "gap")
+    height_mismatch: float = declared(rail.Joint, "height_mismatch")
+    dip_angle_before: float = declared(rail.Joint, "dip_angle_before")
+    dip_angle_after: float = declared(rail.Joint, "dip_angle_after")
+    dip_length: float = declared(rail.Joint, "dip_length")
 
 
-class DippedWeld(_RailDefect):
+class DippedWeld(_Defect):
     """A dipped weld or joint: a cosine dip of the rail head."""
 
+    position: float = declared(rail.DippedWeld, "position")
     type: Literal["dipped_weld"]
-    depth: float = quantity(description="depth of the dip", **_HEIGHT)
-    length: float = quantity(unit="m", gt=0, le=10, description="length of the dip")
+    depth: float = declared(rail.DippedWeld, "depth")
+    length: float = declared(rail.DippedWeld, "length")
 
 
-class Crossing(_RailDefect):
+class Crossing(_Defect):
     """A turnout crossing: the wheel transfers from the wing rail to the nose, over a stiffer
     support."""
 
+    position: float = declared(rail.Crossing, "position")
     type: Literal["crossing"]
-    depth: float = quantity(description="depth of the wheel-centre dip during the transfer",
-                            **_HEIGHT)
-    length: float = quantity(0.4, unit="m", gt=0, le=5, description="length of the transfer zone")
-    support_stiffness_factor: float = quantity(
-        1.0, unit="-", gt=0, le=100, description="factor on the rail support stiffness over the crossing")
-    support_length: float = quantity(
-        3.0, unit="m", ge=0, le=50, description="length of track with the changed support")
+    depth: float = declared(rail.Crossing, "depth")
+    length: float = declared(rail.Crossing, "length")
+    support_stiffness_factor: float = declared(rail.Crossing, "support_stiffness_factor")
+    support_length: float = declared(rail.Crossing, "support_length")
 
 
-class WheelFlat(Section):
+class WheelFlat(_Defect):
     """A flat on a wheel, hitting the rail once per revolution."""
 
     type: Literal["wheel_flat"]
-    wheel: int = Field(1, ge=1, description="number of the wheel with the flat, 1 = leading [-]")
-    length: float | None = quantity(None, unit="m", gt=0, le=0.2, description="chord length of the flat")
-    depth: float | None = quantity(None, unit="m", gt=0, le=0.01, description="depth of the flat")
-    shape: Literal["new", "rounded"] = Field("rounded", description="new (sharp edges) or rounded flat")
-    first_impact: float = quantity(
-        0.0, unit="m", description="position along the track of the first impact, y")
-
-    @model_validator(mode="after")
-    def _length_or_depth(self) -> WheelFlat:
-        if (self.length is None) == (self.depth is None):
-            raise InputError("length", self.length, "give exactly one of length and depth", unit="m")
-        return self
+    wheel: int = declared(WheelFlatModel, "wheel")
+    length: float | None = declared(WheelFlatModel, "length")
+    depth: float | None = declared(WheelFlatModel, "depth")
+    shape: Literal[WheelFlatModel.SHAPES] = Field(
+        "rounded", description="new (sharp edges) or rounded flat")
+    first_impact: float = declared(WheelFlatModel, "first_impact")
 
 
-class MeasuredProfile(_RailDefect):
+class MeasuredProfile(Section):
     """A rail profile measured along the rail: a CSV file with columns y [m] and z [m]."""
 
+    position: float = declared(profiles.MeasuredProfile, "position")
     type: Literal["measured_profile"]
     file: str = Field(description="CSV file with columns position [m], height [m] (z up positive "
                                   "in the file, as measured), relative to the scenario file")
 
 
-class Roughness(Section):
+class Roughness(_Defect):
     """Random roughness from a power-law spectral density S(k) = level (k/k_ref)^-exponent."""
 
     type: Literal["roughness"]
-    level: float = quantity(unit="m^3/rad", gt=0, description="one-sided PSD at k_ref = 1 rad/m")
-    exponent: float = quantity(3.0, unit="-", ge=0, le=6, description="exponent of the power law")
-    wavelength_min: float = quantity(0.01, unit="m", gt=0, description="shortest wavelength")
-    wavelength_max: float = quantity(10.0, unit="m", gt=0, description="longest wavelength")
-    seed: int = Field(0, ge=0, description="seed of the random phases, so runs repeat [-]")
-
-    @model_validator(mode="after")
-    def _wavelengths(self) -> Roughness:
-        if self.wavelength_max <= self.wavelength_min:
-            raise InputError("wavelength_max", self.wavelength_max,
-                             f"must be > wavelength_min = {self.wavelength_min:g} m", unit="m")
-        return self
+    level: float = declared(profiles.Roughness, "level")
+    exponent: float = declared(profiles.Roughness, "exponent")
+    wavelength_min: float = declared(profiles.Roughness, "wavelength_min")
+    wavelength_max: float = declared(profiles.Roughness, "wavelength_max")
+    seed: int = declared(profiles.Roughness, "seed")
 
 
 Defect = Annotated[

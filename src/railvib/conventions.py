@@ -40,8 +40,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from railvib.quantities import Quantity
+
 Z_POSITIVE_DOWN = True
 """z is the depth: positive downwards, zero at the ground surface."""
+
+DEPTH = Quantity(unit="m", ge=0, description="depth below the ground surface")
+"""A depth z: at or below the ground surface."""
 
 COMPONENTS = ("x", "y", "z")
 """Component names, in this order, for every 3-component quantity."""

@@ -64,9 +64,13 @@ CASES = {
     "speed not a number": (_set("analysis.speed", float("nan")),
                            "analysis.speed = nan [m/s]: must be a finite number"),
     "empty receiver list": (_set("receivers", []), "receivers = []: must have at least 1 item(s)"),
+    # the track/soil model's clearance from the footprint, which the scenario now takes
     "receiver inside the track": (_set("receivers.0.x", 1.0),
-                                  "receivers[0].x = 1 [m]: must be outside the track footprint at "
-                                  "the surface, |x| >= 1.35 m"),
+                                  "receivers[0].x = 1 [m]: must be at least 0.1 m outside the "
+                                  "track footprint, |x| >= 1.45 m"),
+    "receiver on the footprint edge": (_set("receivers.0.x", 1.4),
+                                       "receivers[0].x = 1.4 [m]: must be at least 0.1 m outside "
+                                       "the track footprint, |x| >= 1.45 m"),
     "receiver above ground": (_set("receivers.0.z", -1.0), "receivers[0].z = -1 [m]: must be >= 0"),
     "defect outside the simulated track": (
         lambda d: d["analysis"].update(track_start=10.0, track_end=50.0),

@@ -22,6 +22,7 @@ from railvib.scenario.receivers import ReceiverSection
 from railvib.scenario.soil import SoilSection
 from railvib.scenario.track import TrackSection
 from railvib.scenario.vehicle import VehicleSection
+from railvib.track_soil.sections import MIN_CLEARANCE, receiver_clearance
 
 
 class Scenario(Section):
@@ -57,14 +58,17 @@ class Scenario(Section):
         return self
 
     def _check_receivers(self) -> None:
+        """The track/soil model's clearance from the footprint, at the receiver's path."""
         half = 0.5 * self.track.footprint_width
         names = [r.label for r in self.receivers]
         for i, receiver in enumerate(self.receivers):
-            if receiver.z == 0.0 and abs(receiver.x) < half:
+            if receiver_clearance([[receiver.x, receiver.y, receiver.z]], half)[0] < MIN_CLEARANCE:
                 raise InputError(
                     f"receivers[{i}].x", receiver.x,
-                    f"must be outside the track footprint at the surface, |x| >= {half:g} m "
-                    f"(half the {self.track.type} track's footprint width)", unit="m")
+                    f"must be at least {MIN_CLEARANCE:g} m outside the track footprint, "
+                    f"|x| >= {half + MIN_CLEARANCE:g} m (half the {self.track.type} track's "
+                    f"footprint width + {MIN_CLEARANCE:g} m), or at a depth z >= "
+                    f"{MIN_CLEARANCE:g} m", unit="m")
             if names.count(receiver.label) > 1:
                 raise InputError(f"receivers[{i}].name", receiver.label, "must be unique")
 

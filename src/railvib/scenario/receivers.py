@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from railvib.scenario.fields import Section, quantity
+from railvib.conventions import DEPTH
+from railvib.scenario.fields import Section, declared, quantity
 
 
 class ReceiverSection(Section):
@@ -14,7 +15,7 @@ class ReceiverSection(Section):
                              description="label in tables and figures (default: its distance)")
     x: float = quantity(unit="m", description="transverse distance from the track centre line")
     y: float = quantity(0.0, unit="m", description="position along the track (defect frame)")
-    z: float = quantity(0.0, unit="m", ge=0, description="depth below the ground surface")
+    z: float = declared(DEPTH, default=0.0)
 
     @property
     def label(self) -> str:

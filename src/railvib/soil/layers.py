@@ -30,6 +30,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from railvib.conventions import DEPTH
 from railvib.errors import InputError
 from railvib.quantities import Quantity, check_quantities, quantity
 
@@ -235,9 +236,6 @@ class KernelProfile(NamedTuple):
     depth_nodes: tuple[int, ...]  # node index of each requested depth
 
 
-_DEPTH = Quantity(unit="m", ge=0, description="depth below the ground surface")
-
-
 def discretize(soil: SoilProfile, depths: Sequence[float] = (),
                *, names: Sequence[str] | None = None) -> KernelProfile:
     """Kernel arrays of `soil`, with an interface added at each of `depths` [m].
@@ -249,7 +247,7 @@ def discretize(soil: SoilProfile, depths: Sequence[float] = (),
     names = list(names) if names is not None else [f"depths[{i}]" for i in range(len(depths))]
     wanted = []
     for name, depth in zip(names, depths, strict=True):
-        wanted.append(_DEPTH.check(name, depth))
+        wanted.append(DEPTH.check(name, depth))
     tops = soil.interface_depths
     scale = max(1.0, float(tops[-1]), *wanted) if wanted else max(1.0, float(tops[-1]))
     tolerance = 1e-12 * scale

@@ -23,7 +23,7 @@ import numpy as np
 import xarray as xr
 
 from railvib.cache import Cache, cache_key
-from railvib.conventions import COMPONENTS
+from railvib.conventions import COMPONENTS, DEPTH
 from railvib.errors import InputError
 from railvib.soil.layers import SoilProfile
 from railvib.track_soil import interface as itf
@@ -31,13 +31,11 @@ from railvib.track_soil.coupled import CoupledIntegrand, initial_edges
 from railvib.track_soil.green_table import MIN_DAMPING, green_table, reference_wavenumber, soil_damping
 from railvib.track_soil.quadrature import integrate_adaptive
 from railvib.track_soil.radiation import receiver_grid
-from railvib.track_soil.sections import BallastedTrack, SlabTrack
+from railvib.track_soil.sections import MIN_CLEARANCE, BallastedTrack, SlabTrack, receiver_clearance
 
 __all__ = ["track_receptance", "transfer_mobility", "transfer_mobility_dataset"]
 
 LOADS = ("both_rails", "one_rail")
-MIN_CLEARANCE = 0.1
-"""Smallest distance [m] of a receiver from the footprint (horizontally or in depth)."""
 ACCURACY_NOTE = ("k_y integral: adaptive, the estimate is ky_relative_error; k_x grids and "
                  "Green's-function tables: below 1e-3 on refinement; interface mesh: first "
                  "order, about 2e-2 at the default (at least 24 elements, 8 per Rayleigh "
@@ -92,22 +90,15 @@ def _check_receivers(receivers, half_width) -> np.ndarray:
                          unit="m")
     if not np.all(np.isfinite(r)):
         raise InputError("receivers", receivers, "finite", unit="m")
-    if np.any(r[:, 2] < 0):
-        raise InputError("receivers z", float(r[r[:, 2] < 0, 2][0]), ">= 0 (depth, z down)",
-                         unit="m")
+    for z in r[:, 2]:
+        if not DEPTH.admits(z):
+            raise InputError("receivers z", float(z), f"{DEPTH.allowed} (depth, z down)", unit="m")
     small = receiver_clearance(r, half_width) < MIN_CLEARANCE
     if np.any(small):
         raise InputError("receivers x", float(r[small, 0][0]),
                          f"must be at least {MIN_CLEARANCE:g} m outside the footprint |x| <= "
                          f"{half_width:g} m, or at a depth z >= {MIN_CLEARANCE:g} m", unit="m")
     return r
-
-
-def receiver_clearance(r, half_width) -> np.ndarray:
-    """Distance [m] of each receiver (rows of x, y, z) outside the footprint |x| <= half_width
-    [m] at the surface, or its depth below it: the length over which the evanescent field
-    decays, shape (n_receiver,)."""
-    return np.maximum(np.abs(r[:, 0]) - half_width, r[:, 2])
 
 
 def element_counts(track, soil, frequency, n_element=None) -> np.ndarray:

@@ -42,10 +42,17 @@ from collections.abc import Mapping
 from dataclasses import MISSING, dataclass, fields
 from typing import Any
 
+import numpy as np
+
 from railvib.errors import InputError
 from railvib.quantities import check_quantities, quantity
 
-__all__ = ["BallastedTrack", "SlabTrack", "track_from_values"]
+__all__ = ["MIN_CLEARANCE", "BallastedTrack", "SlabTrack", "receiver_clearance", "track_from_values"]
+
+MIN_CLEARANCE = 0.1
+"""Smallest distance [m] of a receiver from the footprint (horizontally or in depth): the
+evanescent field near the footprint edge decays over that distance, which the wavenumber
+integrations resolve."""
 
 _NOT_PHYSICS = ("preset", "description", "type", "foundation")
 
@@ -208,6 +215,14 @@ class SlabTrack(_Rails):
     def footprint_width(self) -> float:
         """Width 2b of the track on the soil [m] (the slab)."""
         return self.slab_width
+
+
+def receiver_clearance(r, half_width) -> np.ndarray:
+    """Distance [m] of each receiver (rows of x, y, z) outside the footprint |x| <= half_width
+    [m] at the surface, or its depth below it: the length over which the evanescent field
+    decays, shape (n_receiver,). A receiver needs at least :data:`MIN_CLEARANCE`."""
+    r = np.asarray(r, dtype=float)
+    return np.maximum(np.abs(r[:, 0]) - half_width, r[:, 2])
 
 
 def track_from_values(values: Mapping[str, Any]) -> BallastedTrack | SlabTrack:

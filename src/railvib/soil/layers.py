@@ -64,8 +64,9 @@ def compression_wave_velocity(shear_wave_velocity: float, poisson_ratio: float) 
 
 
 def _speed_ratio(nu: float) -> float:
-    """C_p/C_s of Poisson's ratio ν (also at the bounds of :data:`POISSON_RATIO`)."""
-    return math.sqrt(2.0 * (1.0 - nu) / (1.0 - 2.0 * nu))
+    """C_p/C_s of Poisson's ratio ν, also at the bounds of :data:`POISSON_RATIO` (infinite at
+    ν = 0.5)."""
+    return math.inf if nu == 0.5 else math.sqrt(2.0 * (1.0 - nu) / (1.0 - 2.0 * nu))
 
 
 @dataclass(frozen=True)
@@ -113,13 +114,16 @@ class Layer:
     def __post_init__(self) -> None:
         check_quantities(self)
         cs, cp = self.shear_wave_velocity, self.compression_wave_velocity
-        if cp <= cs or not POISSON_RATIO.admits(poisson_ratio(cs, cp)):
-            # ν rises with r = C_p/C_s from -1 at r² = 4/3 to 0.5 as r -> inf (pole at r = 1)
-            lowest = _speed_ratio(POISSON_RATIO.lower)
-            raise InputError(
-                "compression_wave_velocity", cp,
-                f"must be > {lowest:.4g} x shear_wave_velocity = {lowest * cs:.1f} m/s "
-                f"(Poisson's ratio {POISSON_RATIO.allowed})", unit="m/s")
+        # ν rises with r = C_p/C_s from -1 at r² = 4/3 to 0.5 as r -> inf: compare the speeds,
+        # not ν, which rounds to 0.5 for r > 1e8 and has a pole at r = 1
+        lowest, highest = _speed_ratio(POISSON_RATIO.lower), _speed_ratio(POISSON_RATIO.upper)
+        if not lowest * cs < cp < highest * cs:
+            bound = (f"> {lowest:.4g} x shear_wave_velocity = {lowest * cs:.1f} m/s"
+                     if cp <= lowest * cs else
+                     f"< {highest:.4g} x shear_wave_velocity = {highest * cs:.1f} m/s")
+            raise InputError("compression_wave_velocity", cp,
+                             f"must be {bound} (Poisson's ratio {POISSON_RATIO.allowed})",
+                             unit="m/s")
         if self.compression_damping_ratio is None:
             object.__setattr__(self, "compression_damping_ratio", self.shear_damping_ratio)
 

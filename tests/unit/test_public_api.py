@@ -13,3 +13,15 @@ def test_unknown_attribute_is_an_attribute_error():
 
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         railvib.nothing
+
+
+def test_the_scenario_schema_imports_no_compiled_kernel():
+    """The scenario reads the field declarations of the model dataclasses; their packages import
+    numba only on first use, so `railvib schema`, `init` and `validate` start fast."""
+    import subprocess
+    import sys
+
+    code = "import sys, railvib.scenario; print(sorted({'numba', 'scipy'} & set(sys.modules)))"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=120, check=True)
+    assert result.stdout.strip() == "[]"

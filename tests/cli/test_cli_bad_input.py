@@ -49,9 +49,10 @@ CASES = {
                                                         if k != "compression_wave_velocity"},
                                                      "poisson_ratio": 0.5}]}),
                             "soil.layers[0].poisson_ratio = 0.5: must be < 0.5"),
-    "Cp below sqrt(2) Cs": (_set("soil", {"layers": [{**SOFT, "compression_wave_velocity": 200.0}]}),
-                            "soil.layers[0].compression_wave_velocity = 200 [m/s]: must be >= "
-                            "sqrt(2) x shear_wave_velocity = 212.1 m/s"),
+    # Poisson's ratio in (-1, 0.5), the kernel's limit, since the scenario takes it from there
+    "Cp below sqrt(4/3) Cs": (_set("soil", {"layers": [{**SOFT, "compression_wave_velocity": 160.0}]}),
+                              "soil.layers[0].compression_wave_velocity = 160 [m/s]: must be > "
+                              "1.155 x shear_wave_velocity = 173.2 m/s (Poisson's ratio in (-1, 0.5))"),
     "negative density": (_set("soil", {"layers": [SOFT, {**SOFT, "density": -1.0}]}),
                          "soil.layers[1].density = -1 [kg/m^3]: must be > 0"),
     "layer without thickness": (_set("soil", {"layers": [SOFT, SOFT]}),
@@ -63,9 +64,13 @@ CASES = {
     "speed not a number": (_set("analysis.speed", float("nan")),
                            "analysis.speed = nan [m/s]: must be a finite number"),
     "empty receiver list": (_set("receivers", []), "receivers = []: must have at least 1 item(s)"),
+    # the track/soil model's clearance from the footprint, which the scenario now takes
     "receiver inside the track": (_set("receivers.0.x", 1.0),
-                                  "receivers[0].x = 1 [m]: must be outside the track footprint at "
-                                  "the surface, |x| >= 1.35 m"),
+                                  "receivers[0].x = 1 [m]: must be at least 0.1 m outside the "
+                                  "track footprint, |x| >= 1.45 m"),
+    "receiver on the footprint edge": (_set("receivers.0.x", 1.4),
+                                       "receivers[0].x = 1.4 [m]: must be at least 0.1 m outside "
+                                       "the track footprint, |x| >= 1.45 m"),
     "receiver above ground": (_set("receivers.0.z", -1.0), "receivers[0].z = -1 [m]: must be >= 0"),
     "defect outside the simulated track": (
         lambda d: d["analysis"].update(track_start=10.0, track_end=50.0),

@@ -19,7 +19,7 @@ The grid
   rounded up to a fast length) and interpolates M̃ linearly between the grid's nodes.
 * Extent: :math:`k \le k_{cut}(f) = 1.5\,\omega / C_{s,min} + 12 / c`, with c the clearance of
   the nearest receiver from the footprint
-  (:func:`railvib.track_soil.mobility.receiver_clearance`):
+  (:func:`railvib.track_soil.sections.receiver_clearance`):
   beyond the slowest shear wave the field is evanescent and decays as :math:`e^{-k c}`, so 12/c
   leaves a factor below 1e-5. Above :math:`k_{cut}` M̃ is zero. The frequencies are split into a
   few bands, each computed up to the cut of its highest frequency.
@@ -70,7 +70,7 @@ def wavenumber_mobilities(track, soil, frequency, receivers, *, period_length: f
     attribute ``moving_period_length`` [m].
     """
     from railvib.track_soil import transfer_mobility_wavenumber
-    from railvib.track_soil.mobility import receiver_clearance
+    from railvib.track_soil.sections import receiver_clearance
 
     frequency = np.asarray(frequency, dtype=float)
     receivers = np.asarray(receivers, dtype=float)  # (x, z): the grid is along y

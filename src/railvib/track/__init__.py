@@ -12,9 +12,14 @@ Modules, in the order of the method:
 ``fitting``    the foundation fitted to a rail receptance (the 2.5D one of the same site)
 """
 
-from railvib.track.assembly import TrackModel, assemble_track, elements_per_bay
-from railvib.track.fitting import FIT_FREQUENCIES, fit_foundation, lumped_receptance
+from railvib._lazy import lazy_exports
 from railvib.track.support import Foundation, OneRailTrack, lysmer_foundation
+
+# the compiled track matrices and the fitting: on first use (railvib._lazy)
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "TrackModel": "assembly", "assemble_track": "assembly", "elements_per_bay": "assembly",
+    "FIT_FREQUENCIES": "fitting", "fit_foundation": "fitting",
+    "lumped_receptance": "fitting"})
 
 __all__ = [
     "FIT_FREQUENCIES",

@@ -25,11 +25,15 @@ import dataclasses
 import math
 
 from railvib.errors import InputError, NotImplementedStepError
+from railvib.quantities import check_quantities, quantity
 
 
 @dataclasses.dataclass(frozen=True)
 class Foundation:
     """Coupled lumped-mass foundation, per whole sleeper (both rails).
+
+    Each value declares its unit, description and limits once (:mod:`railvib.quantities`); the
+    scenario section ``[track.foundation]`` takes them from here.
 
     Parameters
     ----------
@@ -49,35 +53,20 @@ class Foundation:
         Relative RMS error of the fitted rail receptance [-] (None unless fitted).
     """
 
-    mass: float
-    stiffness: float
-    damping: float
-    coupling_stiffness: float = 0.0
-    coupling_damping: float = 0.0
+    mass: float = quantity(unit="kg", gt=0,
+                           description="foundation mass m_f per whole sleeper (both rails)")
+    stiffness: float = quantity(unit="N/m", gt=0, description="direct stiffness k_f per sleeper")
+    damping: float = quantity(unit="N s/m", ge=0, description="direct damping d_f per sleeper")
+    coupling_stiffness: float = quantity(
+        0.0, unit="N/m", ge=0, description="coupling stiffness k_c between neighbouring masses")
+    coupling_damping: float = quantity(
+        0.0, unit="N s/m", ge=0, description="coupling damping d_c between neighbouring masses")
     source: str = "given"
-    fitting_error: float | None = None
+    fitting_error: float | None = quantity(
+        None, unit="-", ge=0, description="relative RMS error of the fitted rail receptance")
 
     def __post_init__(self) -> None:
-        for name, unit, strict in (("mass", "kg", True), ("stiffness", "N/m", True),
-                                   ("damping", "N s/m", False),
-                                   ("coupling_stiffness", "N/m", False),
-                                   ("coupling_damping", "N s/m", False)):
-            value = getattr(self, name)
-            if not math.isfinite(value) or value < 0 or (strict and value == 0):
-                raise InputError(f"foundation.{name}", value, "> 0" if strict else ">= 0",
-                                 unit=unit)
-
-    @classmethod
-    def from_any(cls, value) -> Foundation:
-        """A :class:`Foundation` from itself, a mapping or an object with the same fields."""
-        if isinstance(value, Foundation):
-            return value
-        names = ("mass", "stiffness", "damping", "coupling_stiffness", "coupling_damping")
-        get = value.get if isinstance(value, dict) else lambda n, d=None: getattr(value, n, d)
-        missing = [n for n in names[:3] if get(n) is None]
-        if missing:
-            raise InputError(f"foundation.{missing[0]}", ..., "is required")
-        return cls(**{n: float(get(n, 0.0) or 0.0) for n in names})
+        check_quantities(self, where="foundation")
 
     def as_attrs(self) -> dict:
         """The values as flat result attributes (per whole sleeper)."""

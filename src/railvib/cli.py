@@ -303,12 +303,13 @@ def mobility(
     from railvib.io import write_bytes_atomic, write_results, write_summary_csv
     from railvib.pipeline.soil_mobilities import parse_values, soil_point_mobility_dataset
     from railvib.report.figures import figure_of, png_bytes
+    from railvib.scenario.site import load_soil, load_track
 
-    profile = _soil_model(soil)
+    profile = load_soil(soil, field="--soil")
     distances = parse_values(distance, field="--distance", unit="m")
     frequencies = parse_values(frequency, field="--frequency", unit="Hz")
     if track is not None:
-        _track_mobility(_track_model(track), profile, frequencies, distances, output)
+        _track_mobility(load_track(track, field="--track"), profile, frequencies, distances, output)
         return
     dataset = soil_point_mobility_dataset(profile, frequencies, distances,
                                           source_depth=source_depth,
@@ -359,60 +360,6 @@ def _track_mobility(track, soil, frequencies, distances, output: Path | None) ->
         write_summary_csv(rows, output / "mobility.csv")
         plot_mobility(dataset, path=output / "mobility.png")
         out.print(f"wrote {output / 'mobility.nc'}, mobility.csv and mobility.png")
-
-
-def _track_model(track: str):
-    from pydantic import BaseModel, ConfigDict, ValidationError
-
-    from railvib.scenario import preset_names, preset_values, read_toml
-    from railvib.scenario.messages import input_error
-    from railvib.scenario.model import resolve_presets
-    from railvib.scenario.presets import check_name
-    from railvib.scenario.track import TrackSection
-
-    class TrackOnly(BaseModel):
-        model_config = ConfigDict(extra="forbid")
-        track: TrackSection
-
-    if track in preset_names("track"):
-        data = preset_values("track", track)
-    elif track.endswith(".toml") or Path(track).exists():
-        document = read_toml(track)
-        data = resolve_presets({"track": document.get("track", document)})["track"]
-    else:
-        check_name("track", track, field="--track")
-    try:
-        return TrackOnly.model_validate({"track": data}).track.to_model()
-    except ValidationError as error:
-        raise input_error(error, TrackOnly) from None
-
-
-def _soil_model(soil: str):
-    from pydantic import ValidationError
-
-    from railvib.scenario import preset_names, read_toml
-    from railvib.scenario.messages import input_error
-    from railvib.scenario.soil import SoilSection
-
-    if soil in preset_names("soil"):
-        from railvib.scenario import preset_values
-
-        data = preset_values("soil", soil)
-        prefix = "soil"
-    elif soil.endswith(".toml") or Path(soil).exists():
-        document = read_toml(soil)
-        data = document.get("soil", document)
-        prefix = "soil" if "soil" in document else ""
-        if isinstance(data, str):
-            return _soil_model(data)
-    else:
-        from railvib.scenario.presets import check_name
-
-        check_name("soil", soil, field="--soil")
-    try:
-        return SoilSection.model_validate(data).to_model()
-    except ValidationError as error:
-        raise input_error(error, SoilSection, prefix=prefix) from None
 
 
 @app.command()

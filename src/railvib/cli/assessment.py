@@ -1,0 +1,111 @@
+"""``railvib run`` (the assessment of a scenario, step by step) and ``railvib report``."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from railvib.cli.console import handle_errors, out
+
+
+@handle_errors
+def run(
+    scenario: Annotated[Path | None, typer.Argument(
+        help="Scenario file (TOML). Without one, the built-in default case.")] = None,
+    output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path("results"),
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only errors.")] = False,
+) -> None:
+    """Run the assessment: forces, mobilities, receiver velocities, indicators, report."""
+    from railvib.pipeline import run_scenario
+    from railvib.scenario import default_scenario, load_scenario
+
+    model = default_scenario() if scenario is None else load_scenario(scenario)
+    if not quiet:
+        out.print(model.title, style="bold")
+        out.print(f"  {model.vehicle.preset or model.vehicle.file} at "
+                  f"{model.analysis.speed_kmh:.1f} km/h, {len(model.receivers)} receivers")
+
+    progress = _StepProgress(out, quiet=quiet)
+    base = scenario.parent if scenario is not None else None
+    try:
+        results = run_scenario(model, output, base_directory=base, on_step=progress.start)
+    except BaseException:
+        progress.abort()
+        raise
+    progress.finish()
+    if not quiet:
+        Console(highlight=False, markup=False, width=max(out.width, 130)).print(
+            summary_table(results))
+        for warning in json.loads(results.attrs.get("warnings", "[]") or "[]"):
+            out.print(f"warning: {warning}", style="yellow", markup=False, highlight=False)
+        out.print(f"results written to {output}: results.nc, summary.csv, report.html, figures/")
+
+
+class _StepProgress:
+    """Shows the running step with a spinner and prints each finished step with its time."""
+
+    def __init__(self, console: Console, *, quiet: bool) -> None:
+        self.console, self.quiet = console, quiet
+        self.status = None
+        self.current: tuple[str, float] | None = None
+
+    def start(self, name: str, description: str) -> None:
+        self.finish()
+        if self.quiet:
+            return
+        self.current = (description, time.perf_counter())
+        self.status = self.console.status(f"{description} ...")
+        self.status.start()
+
+    def abort(self) -> None:
+        """Stop the spinner of a step that failed, without reporting it as done."""
+        if self.status is not None:
+            self.status.stop()
+            self.status = None
+        self.current = None
+
+    def finish(self) -> None:
+        if self.status is not None:
+            self.status.stop()
+            self.status = None
+        if self.current is not None:
+            description, started = self.current
+            self.console.print(f"  - {description}: {time.perf_counter() - started:.1f} s")
+            self.current = None
+
+
+def summary_table(results) -> Table:
+    """The printed summary: the indicators per receiver, vertical component, in mm/s and dB."""
+    z = {"component": "z"}
+    table = Table("receiver", "PPV z [mm/s]", "PPV vector [mm/s]", "MTVV z [mm/s]",
+                  "MTVV Wm z [mm/s2]", "VdB z", "KB_Fmax z [mm/s]", "DIN 4150-3 PPV/limit",
+                  title="ground vibration (dynamic contribution)", title_justify="left")
+    for i, receiver in enumerate(results["receiver"].values):
+        table.add_row(str(receiver),
+                      f"{1e3 * float(results['ppv'].sel(z)[i]):.3g}",
+                      f"{1e3 * float(results['ppv_vector'][i]):.3g}",
+                      f"{1e3 * float(results['mtvv'].sel(z)[i]):.3g}",
+                      f"{1e3 * float(results['mtvv_wm'].sel(z)[i]):.3g}",
+                      f"{float(results['vdb'].sel(z)[i]):.1f}",
+                      f"{1e3 * float(results['kb_fmax'].sel(z)[i]):.3g}",
+                      f"{float(results['din4150_3_ratio'][i]):.2f}")
+    return table
+
+
+@handle_errors
+def report(
+    results: Annotated[Path, typer.Argument(help="A results.nc written by railvib run.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path("report"),
+) -> None:
+    """Rebuild the figures and report.html from a results file, without recomputing."""
+    from railvib.io import read_results
+    from railvib.report import build_report
+
+    path = build_report(read_results(results), output)
+    out.print(f"wrote {path}")

@@ -1,0 +1,99 @@
+"""``railvib mobility``: a site's soil point mobilities, or with ``--track`` the track/soil
+transfer mobilities and the track receptance, as a table and, with ``-o``, as files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.table import Table
+
+from railvib.cli.console import handle_errors, out
+from railvib.cli.values import parse_values
+
+
+@handle_errors
+def mobility(
+    soil: Annotated[str, typer.Option(
+        help="A soil preset name (railvib library --kind soil) or a TOML file with a [soil] "
+             "section or [[layers]] tables.")],
+    distance: Annotated[str, typer.Option(
+        help="Distances from the load [m]: 1,2,4 or start:stop:count[:log].")] = "1,2,4,8,16,32",
+    frequency: Annotated[str, typer.Option(
+        help="Frequencies [Hz]: 5,10,20 or start:stop:count[:log].")] = "1:100:100",
+    component: Annotated[str, typer.Option(
+        help="Response and load directions: zz, zx, xz, xx, yy, ...")] = "zz",
+    source_depth: Annotated[float, typer.Option(help="Depth of the load [m].")] = 0.0,
+    receiver_depth: Annotated[float, typer.Option(help="Depth of the receivers [m].")] = 0.0,
+    output: Annotated[Path | None, typer.Option(
+        "-o", "--output", help="Folder for mobility.csv, mobility.nc and mobility.png.")] = None,
+    track: Annotated[str | None, typer.Option(
+        help="A track preset name or a TOML file with a [track] section: the track/soil "
+             "transfer mobilities (unit force on both rails; distances from the track centre "
+             "line) and the track receptance, instead of the soil's point mobilities.")] = None,
+) -> None:
+    """Point mobilities of a site's soil (velocity per unit point force) at distances from the
+    load, or with --track the track/soil transfer mobilities and the track receptance: a table,
+    and with -o the CSV, netCDF and a plot of |mobility| against frequency."""
+    from railvib.io import write_bytes_atomic, write_results, write_summary_csv
+    from railvib.pipeline.soil_mobilities import soil_point_mobility_dataset
+    from railvib.report.figures import figure_of, png_bytes
+    from railvib.scenario.site import load_soil, load_track
+
+    profile = load_soil(soil, field="--soil")
+    distances = parse_values(distance, field="--distance", unit="m")
+    frequencies = parse_values(frequency, field="--frequency", unit="Hz")
+    if track is not None:
+        _track_mobility(load_track(track, field="--track"), profile, frequencies, distances, output)
+        return
+    dataset = soil_point_mobility_dataset(profile, frequencies, distances,
+                                          source_depth=source_depth,
+                                          receiver_depth=receiver_depth, component=component)
+    values = dataset["mobility"].values
+    table = Table("frequency [Hz]", *(f"|Y| at {d:g} m [m/s/N]" for d in distances),
+                  title=f"soil point mobility {component}")
+    shown = np.unique(np.linspace(0, len(frequencies) - 1, min(len(frequencies), 12)).astype(int))
+    for i in shown:
+        table.add_row(f"{frequencies[i]:g}", *(f"{abs(values[j, i]):.3e}"
+                                               for j in range(len(distances))))
+    out.print(table)
+    if output is not None:
+        write_results(dataset, output / "mobility.nc")
+        rows = [{"distance [m]": float(d), "frequency [Hz]": float(f),
+                 "real [m/s/N]": float(values[j, i].real), "imag [m/s/N]": float(values[j, i].imag),
+                 "abs [m/s/N]": float(abs(values[j, i]))}
+                for j, d in enumerate(distances) for i, f in enumerate(frequencies)]
+        write_summary_csv(rows, output / "mobility.csv")
+        write_bytes_atomic(output / "mobility.png", png_bytes(figure_of(dataset["mobility"])))
+        out.print(f"wrote {output / 'mobility.nc'}, mobility.csv and mobility.png")
+
+
+def _track_mobility(track, soil, frequencies, distances, output: Path | None) -> None:
+    from railvib.io import write_results, write_summary_csv
+    from railvib.track_soil import plot_mobility, transfer_mobility_dataset
+
+    receivers = np.column_stack([distances, np.zeros_like(distances), np.zeros_like(distances)])
+    dataset = transfer_mobility_dataset(track, soil, frequencies, receivers)
+    values = dataset["mobility"].sel(component="z").values
+    receptance = dataset["track_receptance"].values
+    table = Table("frequency [Hz]", "|receptance| [m/N]",
+                  *(f"|Y_z| at x = {d:g} m [m/s/N]" for d in distances),
+                  title="track/soil transfer mobility (unit force on each rail) and receptance")
+    shown = np.unique(np.linspace(0, len(frequencies) - 1, min(len(frequencies), 12)).astype(int))
+    for i in shown:
+        table.add_row(f"{frequencies[i]:g}", f"{abs(receptance[i]):.3e}",
+                      *(f"{abs(values[j, i]):.3e}" for j in range(len(distances))))
+    out.print(table)
+    out.print(f"k_y integration: relative error estimate {dataset.attrs['ky_relative_error']:.1e} "
+              f"(tolerance {dataset.attrs['tolerance']:g})")
+    if output is not None:
+        write_results(dataset, output / "mobility.nc")
+        rows = [{"x [m]": float(d), "frequency [Hz]": float(f),
+                 "abs mobility z [m/s/N]": float(abs(values[j, i])),
+                 "abs receptance [m/N]": float(abs(receptance[i]))}
+                for j, d in enumerate(distances) for i, f in enumerate(frequencies)]
+        write_summary_csv(rows, output / "mobility.csv")
+        plot_mobility(dataset, path=output / "mobility.png")
+        out.print(f"wrote {output / 'mobility.nc'}, mobility.csv and mobility.png")

@@ -1,0 +1,27 @@
+"""``railvib sweep``: a parameter study on dask."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from railvib.cli.console import handle_errors, out
+
+
+@handle_errors
+def sweep(
+    sweep_file: Annotated[Path, typer.Argument(help="Sweep file (TOML): base, mode, [axes].")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path("sweep"),
+    scheduler: Annotated[str | None, typer.Option(
+        help="Address of a running dask scheduler (default: a local cluster).")] = None,
+    workers: Annotated[int | None, typer.Option(
+        help="Worker processes of the local cluster.")] = None,
+) -> None:
+    """Run a parameter sweep on dask: every case validated first, each result written as it
+    finishes, failures recorded per case; a rerun computes only the missing cases."""
+    from railvib.sweep.command import sweep_command
+
+    if sweep_command(sweep_file, output, scheduler=scheduler, workers=workers, echo=out.print):
+        raise typer.Exit(1)

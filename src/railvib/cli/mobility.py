@@ -13,6 +13,9 @@ from rich.table import Table
 from railvib.cli.console import handle_errors, out
 from railvib.cli.values import parse_values
 
+MAX_ROWS = 12
+"""Frequencies shown in the printed table, evenly picked; the files hold them all."""
+
 
 @handle_errors
 def mobility(
@@ -37,63 +40,73 @@ def mobility(
     """Point mobilities of a site's soil (velocity per unit point force) at distances from the
     load, or with --track the track/soil transfer mobilities and the track receptance: a table,
     and with -o the CSV, netCDF and a plot of |mobility| against frequency."""
-    from railvib.io import write_bytes_atomic, write_results, write_summary_csv
-    from railvib.pipeline.soil_mobilities import soil_point_mobility_dataset
-    from railvib.report.figures import figure_of, png_bytes
     from railvib.scenario.site import load_soil, load_track
 
     profile = load_soil(soil, field="--soil")
     distances = parse_values(distance, field="--distance", unit="m")
     frequencies = parse_values(frequency, field="--frequency", unit="Hz")
-    if track is not None:
-        _track_mobility(load_track(track, field="--track"), profile, frequencies, distances, output)
-        return
-    dataset = soil_point_mobility_dataset(profile, frequencies, distances,
-                                          source_depth=source_depth,
-                                          receiver_depth=receiver_depth, component=component)
+    if track is None:
+        _point_mobility(profile, frequencies, distances, output, component=component,
+                        source_depth=source_depth, receiver_depth=receiver_depth)
+    else:
+        _transfer_mobility(load_track(track, field="--track"), profile, frequencies, distances,
+                           output)
+
+
+def _point_mobility(soil, frequencies, distances, output: Path | None, *, component: str,
+                    **depths: float) -> None:
+    from railvib.pipeline.soil_mobilities import soil_point_mobility_dataset
+    from railvib.report.figures import figure_of, png_bytes
+
+    dataset = soil_point_mobility_dataset(soil, frequencies, distances, component=component,
+                                          **depths)
     values = dataset["mobility"].values
-    table = Table("frequency [Hz]", *(f"|Y| at {d:g} m [m/s/N]" for d in distances),
-                  title=f"soil point mobility {component}")
-    shown = np.unique(np.linspace(0, len(frequencies) - 1, min(len(frequencies), 12)).astype(int))
-    for i in shown:
-        table.add_row(f"{frequencies[i]:g}", *(f"{abs(values[j, i]):.3e}"
-                                               for j in range(len(distances))))
-    out.print(table)
+    out.print(_table(f"soil point mobility {component}", frequencies,
+                     [(f"|Y| at {d:g} m [m/s/N]", values[j]) for j, d in enumerate(distances)]))
     if output is not None:
-        write_results(dataset, output / "mobility.nc")
         rows = [{"distance [m]": float(d), "frequency [Hz]": float(f),
                  "real [m/s/N]": float(values[j, i].real), "imag [m/s/N]": float(values[j, i].imag),
                  "abs [m/s/N]": float(abs(values[j, i]))}
                 for j, d in enumerate(distances) for i, f in enumerate(frequencies)]
-        write_summary_csv(rows, output / "mobility.csv")
-        write_bytes_atomic(output / "mobility.png", png_bytes(figure_of(dataset["mobility"])))
-        out.print(f"wrote {output / 'mobility.nc'}, mobility.csv and mobility.png")
+        _write(output, dataset, rows, png_bytes(figure_of(dataset["mobility"])))
 
 
-def _track_mobility(track, soil, frequencies, distances, output: Path | None) -> None:
-    from railvib.io import write_results, write_summary_csv
+def _transfer_mobility(track, soil, frequencies, distances, output: Path | None) -> None:
+    from railvib.report.figures import png_bytes
     from railvib.track_soil import plot_mobility, transfer_mobility_dataset
 
     receivers = np.column_stack([distances, np.zeros_like(distances), np.zeros_like(distances)])
     dataset = transfer_mobility_dataset(track, soil, frequencies, receivers)
     values = dataset["mobility"].sel(component="z").values
     receptance = dataset["track_receptance"].values
-    table = Table("frequency [Hz]", "|receptance| [m/N]",
-                  *(f"|Y_z| at x = {d:g} m [m/s/N]" for d in distances),
-                  title="track/soil transfer mobility (unit force on each rail) and receptance")
-    shown = np.unique(np.linspace(0, len(frequencies) - 1, min(len(frequencies), 12)).astype(int))
-    for i in shown:
-        table.add_row(f"{frequencies[i]:g}", f"{abs(receptance[i]):.3e}",
-                      *(f"{abs(values[j, i]):.3e}" for j in range(len(distances))))
-    out.print(table)
+    columns = [("|receptance| [m/N]", receptance),
+               *((f"|Y_z| at x = {d:g} m [m/s/N]", values[j]) for j, d in enumerate(distances))]
+    out.print(_table("track/soil transfer mobility (unit force on each rail) and receptance",
+                     frequencies, columns))
     out.print(f"k_y integration: relative error estimate {dataset.attrs['ky_relative_error']:.1e} "
               f"(tolerance {dataset.attrs['tolerance']:g})")
     if output is not None:
-        write_results(dataset, output / "mobility.nc")
         rows = [{"x [m]": float(d), "frequency [Hz]": float(f),
                  "abs mobility z [m/s/N]": float(abs(values[j, i])),
                  "abs receptance [m/N]": float(abs(receptance[i]))}
                 for j, d in enumerate(distances) for i, f in enumerate(frequencies)]
-        write_summary_csv(rows, output / "mobility.csv")
-        plot_mobility(dataset, path=output / "mobility.png")
-        out.print(f"wrote {output / 'mobility.nc'}, mobility.csv and mobility.png")
+        _write(output, dataset, rows, png_bytes(plot_mobility(dataset), dpi=120))
+
+
+def _table(title: str, frequencies, columns: list[tuple[str, np.ndarray]]) -> Table:
+    """|value| of each column at up to :data:`MAX_ROWS` of the `frequencies` [Hz]."""
+    table = Table("frequency [Hz]", *(header for header, _ in columns), title=title)
+    n = len(frequencies)
+    for i in np.unique(np.linspace(0, n - 1, min(n, MAX_ROWS)).astype(int)):
+        table.add_row(f"{frequencies[i]:g}", *(f"{abs(values[i]):.3e}" for _, values in columns))
+    return table
+
+
+def _write(output: Path, dataset, rows: list[dict], png: bytes) -> None:
+    """mobility.nc, mobility.csv and mobility.png in the folder `output`."""
+    from railvib.io import write_bytes_atomic, write_results, write_summary_csv
+
+    write_results(dataset, output / "mobility.nc")
+    write_summary_csv(rows, output / "mobility.csv")
+    write_bytes_atomic(output / "mobility.png", png)
+    out.print(f"wrote {output / 'mobility.nc'}, mobility.csv and mobility.png")

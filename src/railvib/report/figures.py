@@ -97,11 +97,12 @@ def _thin_log_ticks(ax) -> None:
             axis.set_minor_locator(NullLocator())
 
 
-def png_bytes(fig) -> bytes:
+def png_bytes(fig, *, dpi: int = 110) -> bytes:
+    """`fig` as PNG bytes at `dpi` (for an atomic write); the figure is closed."""
     import matplotlib.pyplot as plt
 
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110)
+    fig.savefig(buffer, format="png", dpi=dpi)
     plt.close(fig)
     return buffer.getvalue()
 

@@ -154,8 +154,10 @@ def test_scenario_defect_sections_convert():
 def test_every_defect_draws_itself():
     import matplotlib
 
+    from railvib.report.defect_drawing import draw_defect
+
     matplotlib.use("Agg")
     for defect in (StepUp(height=0.002), Joint(gap=0.01, dip_angle_before=0.005),
                    DippedWeld(depth=0.001, length=0.4), Crossing(depth=0.002)):
-        ax = defect.draw()
+        ax = draw_defect(defect)
         assert len(ax.lines) == 2

@@ -148,11 +148,11 @@ def test_rayleigh_dispersion_needs_a_positive_mode_count():
 
 
 def test_mobility_plot_has_one_line_per_distance(tmp_path):
-    from railvib.soil.plots import plot_mobility
+    from railvib.report.point_mobility import plot_point_mobility
 
     f = np.linspace(0.0, 50.0, 11)
     r = [2.0, 8.0]
-    fig = plot_mobility(f, r, point_mobility(SOIL, f, r), title="test")
+    fig = plot_point_mobility(f, r, point_mobility(SOIL, f, r), title="test")
     ax = fig.axes[0]
     assert len(ax.get_lines()) == 2
     assert "m/s/N" in ax.get_ylabel()

@@ -8,11 +8,11 @@ import pytest
 
 from railvib.cache import Cache
 from railvib.errors import InputError
+from railvib.report.transfer_mobility import plot_transfer_mobility
 from railvib.scenario import preset_values
 from railvib.soil.layers import SoilProfile
 from railvib.track_soil import (
     line_source_mobility,
-    plot_mobility,
     track_from_values,
     track_receptance,
     transfer_mobility,
@@ -103,6 +103,6 @@ def test_line_source_mobility_is_the_energy_sum_of_point_mobilities():
 
 def test_plot_writes_a_figure(dataset, tmp_path):
     path = tmp_path / "mobility.png"
-    figure = plot_mobility(dataset, path=path)
+    figure = plot_transfer_mobility(dataset, path=path)
     assert path.stat().st_size > 10_000
     assert len(figure.axes) == 2

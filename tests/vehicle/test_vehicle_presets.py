@@ -89,8 +89,10 @@ def test_describe_and_drawing(t2000, tmp_path):
         assert word in text
     import matplotlib
 
+    from railvib.report.vehicle_drawing import draw_side_view
+
     matplotlib.use("Agg")
-    ax = t2000.draw()
+    ax = draw_side_view(t2000)
     ax.figure.savefig(tmp_path / "t2000.png")
     assert (tmp_path / "t2000.png").stat().st_size > 0
 

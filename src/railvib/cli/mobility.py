@@ -73,7 +73,8 @@ def _point_mobility(soil, frequencies, distances, output: Path | None, *, compon
 
 def _transfer_mobility(track, soil, frequencies, distances, output: Path | None) -> None:
     from railvib.report.figures import png_bytes
-    from railvib.track_soil import plot_mobility, transfer_mobility_dataset
+    from railvib.report.transfer_mobility import plot_transfer_mobility
+    from railvib.track_soil import transfer_mobility_dataset
 
     receivers = np.column_stack([distances, np.zeros_like(distances), np.zeros_like(distances)])
     dataset = transfer_mobility_dataset(track, soil, frequencies, receivers)
@@ -90,7 +91,7 @@ def _transfer_mobility(track, soil, frequencies, distances, output: Path | None)
                  "abs mobility z [m/s/N]": float(abs(values[j, i])),
                  "abs receptance [m/N]": float(abs(receptance[i]))}
                 for j, d in enumerate(distances) for i, f in enumerate(frequencies)]
-        _write(output, dataset, rows, png_bytes(plot_mobility(dataset), dpi=120))
+        _write(output, dataset, rows, png_bytes(plot_transfer_mobility(dataset), dpi=120))
 
 
 def _table(title: str, frequencies, columns: list[tuple[str, np.ndarray]]) -> Table:

@@ -9,7 +9,8 @@ Modules:
 ``profiles``    :class:`MeasuredProfile` (CSV), :class:`Roughness` (PSD, seeded)
 ``trajectory``  the wheel-centre trajectory over the rail profile (geometric filtering) and the
                 irregularity of each wheel
-``drawing``     a figure of each defect (``defect.draw()``)
+
+The figure of a defect is :func:`railvib.report.defect_drawing.draw_defect`.
 
 :func:`from_scenario_fields` and :func:`from_scenario` build a defect from the scenario's
 ``[[defect]]`` tables (same field names, SI units).

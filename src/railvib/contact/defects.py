@@ -65,12 +65,6 @@ class RailDefect:
         p = getattr(self, "position", 0.0)
         return p, p
 
-    def draw(self, ax=None, *, wheel_radius: float = 0.34):
-        """The rail profile and the wheel-centre trajectory over it near the defect."""
-        from railvib.contact.drawing import draw_defect
-
-        return draw_defect(self, ax=ax, wheel_radius=wheel_radius)
-
 
 @dataclasses.dataclass(frozen=True)
 class StepUp(RailDefect):

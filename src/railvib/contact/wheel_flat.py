@@ -92,9 +92,3 @@ class WheelFlat:
 
     def extent(self) -> tuple[float, float]:
         return self.first_impact, self.first_impact
-
-    def draw(self, ax=None, *, wheel_radius: float = 0.34):
-        """The wheel-centre trajectory of the flat wheel around its first impact."""
-        from railvib.contact.drawing import draw_defect
-
-        return draw_defect(self, ax=ax, wheel_radius=wheel_radius)

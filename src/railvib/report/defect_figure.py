@@ -7,6 +7,7 @@ import xarray as xr
 
 from railvib.errors import RailvibError
 from railvib.io import scenario_of
+from railvib.report.defect_drawing import draw_defect
 from railvib.report.layout import column_figure
 
 __all__ = ["defect_figure"]
@@ -47,5 +48,5 @@ def defect_figure(dataset: xr.Dataset):
     fig, axes = column_figure(len(defects), width=7.0, panel_height=1.8, sharex=False,
                               gap=0.65)
     for ax, defect in zip(axes[:, 0], defects, strict=True):
-        defect.draw(ax, wheel_radius=radius)
+        draw_defect(defect, ax, wheel_radius=radius)
     return fig

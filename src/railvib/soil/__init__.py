@@ -10,7 +10,9 @@ Modules, in the order of the method:
 ``dispersion``  Rayleigh-mode phase velocities :func:`rayleigh_dispersion`
 ``rayleigh``    Rayleigh wave velocity of a homogeneous halfspace
 ``bessel``      compiled J0, J1 of complex argument, Hankel-transform sums
-``plots``       figure of |mobility| against frequency
+
+The figure of |mobility| against frequency is
+:func:`railvib.report.point_mobility.plot_point_mobility`.
 """
 
 from railvib.soil.dispersion import rayleigh_dispersion

@@ -8,15 +8,15 @@ Data flow (one module each): sections → track_model (cross-section equations p
 green_table (soil Green's functions, tabulated) → interface (boundary elements, footprint
 stiffness) → coupled (the coupled system per (k_y, ω)) → radiation (field at receivers) →
 quadrature (k_x and adaptive k_y integrals) → mobility (public functions, cache) →
-line_source, plots; wavenumber (the mobilities in the k_y domain, for the moving source).
+line_source; wavenumber (the mobilities in the k_y domain, for the moving source). The figure
+of the mobilities is :func:`railvib.report.transfer_mobility.plot_transfer_mobility`.
 """
 
 from railvib.track_soil.line_source import line_source_mobility
 from railvib.track_soil.mobility import track_receptance, transfer_mobility, transfer_mobility_dataset
-from railvib.track_soil.plots import plot_mobility
 from railvib.track_soil.sections import BallastedTrack, SlabTrack, track_from_values
 from railvib.track_soil.wavenumber import transfer_mobility_wavenumber
 
-__all__ = ["BallastedTrack", "SlabTrack", "line_source_mobility", "plot_mobility",
+__all__ = ["BallastedTrack", "SlabTrack", "line_source_mobility",
            "track_from_values", "track_receptance", "transfer_mobility",
            "transfer_mobility_dataset", "transfer_mobility_wavenumber"]

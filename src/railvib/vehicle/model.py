@@ -295,12 +295,6 @@ class Vehicle:
 
         return describe(self)
 
-    def draw(self, ax=None, *, q=None):
-        """Side view of the layout (matplotlib axes), at `q` (default: static equilibrium)."""
-        from railvib.vehicle.drawing import draw_side_view
-
-        return draw_side_view(self, ax=ax, q=q)
-
     def __repr__(self) -> str:
         return (f"Vehicle({self.name!r}, loading={self.loading!r}, "
                 f"{len(self.layout.coordinates)} coordinates, {len(self.layout.wheels)} wheels)")

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["plot_mobility"]
+__all__ = ["plot_transfer_mobility"]
 
 
-def plot_mobility(dataset, *, path=None, component: str = "z"):
+def plot_transfer_mobility(dataset, *, path=None, component: str = "z"):
     """Plot |mobility| of every receiver and |track receptance| against frequency.
 
     Parameters

@@ -1,14 +1,14 @@
-"""Figure of point mobilities: |mobility| against frequency, one curve per distance."""
+"""Figure of the soil's point mobilities: |mobility| against frequency, one curve per distance."""
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["plot_mobility"]
+__all__ = ["plot_point_mobility"]
 
 
-def plot_mobility(frequency, distance, mobility, *, component: str = "zz", ax=None,
-                  title: str | None = None):
+def plot_point_mobility(frequency, distance, mobility, *, component: str = "zz", ax=None,
+                        title: str | None = None):
     """Plot |mobility| [m/s/N] against frequency [Hz] on log axes, one line per distance.
 
     Parameters

@@ -1,4 +1,5 @@
-"""Side view of a vehicle layout (matplotlib): bodies as boxes, wheels, suspension elements."""
+"""Side view of a vehicle layout (:mod:`railvib.vehicle`, matplotlib): bodies as boxes, wheels,
+suspension elements."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Drawing of a defect: the rail profile and the wheel-centre trajectory near it."""
+"""Drawing of a defect (:mod:`railvib.contact`): the rail profile and the wheel-centre
+trajectory near it."""
 
 from __future__ import annotations
 

@@ -28,8 +28,8 @@ Wavenumber along the track
     The same sign and :math:`2\pi` placement hold for :math:`k_x`.
 
 Arrays
-    Time or frequency is the last axis. Labelled results use the dimension names of
-    :data:`DIMENSIONS`.
+    Time or frequency is the last axis. Labelled results use fixed dimension names: ``time``,
+    ``frequency``, ``receiver``, ``component``, ``band``, ``wheel``, ``case``.
 
 Levels
     Velocity levels in dB re :data:`VELOCITY_REFERENCE` (1e-9 m/s, ISO 1683); VdB re
@@ -40,14 +40,8 @@ from __future__ import annotations
 
 import numpy as np
 
-Z_POSITIVE_DOWN = True
-"""z is the depth: positive downwards, zero at the ground surface."""
-
 COMPONENTS = ("x", "y", "z")
 """Component names, in this order, for every 3-component quantity."""
-
-DIMENSIONS = ("time", "frequency", "receiver", "component", "band", "wheel", "case")
-"""The fixed dimension names of labelled results."""
 
 GRAVITY = 9.81
 """Acceleration of gravity [m/s^2]."""
@@ -86,8 +80,3 @@ def frequency_to_time(spectrum, time_step: float, n_fft: int, *, axis: int = -1)
 def fft_frequencies(n_fft: int, time_step: float):
     """Frequencies [Hz] of the one-sided spectrum of `n_fft` samples every `time_step` [s]."""
     return np.fft.rfftfreq(n_fft, d=time_step)
-
-
-def velocity_from_displacement(displacement_spectrum, frequency):
-    r"""Velocity spectrum :math:`i\omega \hat u` from a displacement spectrum; `frequency` [Hz]."""
-    return 2j * np.pi * np.asarray(frequency) * displacement_spectrum

@@ -57,7 +57,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-__all__ = ["halfspace_stiffness_psv", "halfspace_stiffness_sh", "layer_stiffness_psv"]
+__all__ = ["halfspace_stiffness_psv", "layer_stiffness_psv"]
 
 _SERIES_LIMIT = 0.1
 
@@ -273,9 +273,3 @@ def _halfspace(k, omega2, mu, p_slowness2, s_slowness2):
 def halfspace_stiffness_psv(k, omega2, mu, p_slowness2, s_slowness2):
     """2x2 P-SV stiffness of a halfspace at its top (row-major 4-tuple)."""
     return _halfspace(k, omega2, mu, p_slowness2, s_slowness2)[0]
-
-
-@nb.njit(cache=True, fastmath=True)
-def halfspace_stiffness_sh(k, omega2, mu, s_slowness2):
-    """SH stiffness of a halfspace at its top."""
-    return mu * _vertical_wavenumber(k * k, omega2 * s_slowness2)

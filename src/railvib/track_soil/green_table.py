@@ -156,13 +156,6 @@ def spline_value(coefficients, end_value, kappa_nodes, i_table, i_freq, i, kappa
 
 
 @nb.njit(cache=True, inline="always")
-def table_value(coefficients, end_value, kappa_nodes, step, n_uniform, i_table, i_freq, kappa):
-    """H(κ) of table `i_table` at frequency `i_freq` (cubic spline, constant beyond)."""
-    i = table_interval(kappa_nodes, step, n_uniform, kappa)
-    return spline_value(coefficients, end_value, kappa_nodes, i_table, i_freq, i, kappa)
-
-
-@nb.njit(cache=True, inline="always")
 def row_intervals(kappa_nodes, step, n_uniform, kappa, index):
     """Table intervals of a row of κ into `index` (-1 beyond the last node), as
     :func:`table_interval` gives them; on the geometric part the interval is found by walking

@@ -1,11 +1,14 @@
 """Shared test set-up: a private cache folder for the whole session, so tests never touch the
-user's cache and the expensive cached entries (compiled vehicle layouts) are built once."""
+user's cache and the expensive cached entries (compiled vehicle layouts) are built once; and the
+objects many tests use, as session fixtures (defined once, in tests/_shared.py)."""
 
 from __future__ import annotations
 
 import os
 
 import pytest
+
+import _shared
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -18,3 +21,27 @@ def private_cache(tmp_path_factory):
         os.environ.pop("RAILVIB_CACHE", None)
     else:
         os.environ["RAILVIB_CACHE"] = previous
+
+
+@pytest.fixture(scope="session")
+def tram_track():
+    """The default track, preset ballasted_tram_54e1 (kernel object)."""
+    return _shared.TRAM
+
+
+@pytest.fixture(scope="session")
+def brussels_soil():
+    """The default soil, preset brussels (kernel object)."""
+    return _shared.BRUSSELS
+
+
+@pytest.fixture(scope="session")
+def default_case():
+    """The built-in default scenario, validated; read it, do not assign to it."""
+    return _shared.DEFAULT_SCENARIO
+
+
+@pytest.fixture(scope="session")
+def single_wheel(private_cache):
+    """The single_wheel vehicle preset, compiled once into the private cache."""
+    return _shared.single_wheel()

@@ -6,16 +6,14 @@ from __future__ import annotations
 import copy
 import subprocess
 import sys
-import tomllib
 
 import pytest
 import tomli_w
 from typer.testing import CliRunner
 
+from _shared import DEFAULT_DATA
 from railvib.cli import app
-from railvib.scenario import default_scenario_text
 
-DEFAULT = tomllib.loads(default_scenario_text())
 SOFT = {"shear_wave_velocity": 150.0, "compression_wave_velocity": 300.0, "density": 1800.0}
 
 
@@ -110,7 +108,7 @@ def _run(args, tmp_path):
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_bad_scenario_value(case, tmp_path):
     change, expected = CASES[case]
-    data = copy.deepcopy(DEFAULT)
+    data = copy.deepcopy(DEFAULT_DATA)
     change(data)
     path = tmp_path / "scenario.toml"
     path.write_text(tomli_w.dumps(data))
@@ -141,7 +139,7 @@ def test_missing_file(tmp_path):
 def test_the_installed_script_prints_no_traceback(tmp_path):
     """The real entry point, in its own process: exit code 2 and one line."""
     path = tmp_path / "scenario.toml"
-    data = copy.deepcopy(DEFAULT)
+    data = copy.deepcopy(DEFAULT_DATA)
     data["analysis"]["speed"] = -3.0
     path.write_text(tomli_w.dumps(data))
     process = subprocess.run([sys.executable, "-m", "railvib", "validate", str(path)],

@@ -8,19 +8,18 @@ from typer.testing import CliRunner
 from railvib.cli import app
 from railvib.io import read_results, read_summary_csv
 from railvib.scenario import preset_values
-from railvib.soil import SoilProfile, point_mobility
+from railvib.soil import point_mobility
 
 runner = CliRunner()
 
 
-def test_mobility_of_a_preset_soil_writes_csv_netcdf_and_plot(tmp_path):
+def test_mobility_of_a_preset_soil_writes_csv_netcdf_and_plot(tmp_path, brussels_soil):
     result = runner.invoke(app, ["mobility", "--soil", "brussels", "--distance", "2,8",
                                  "--frequency", "5,20,50", "-o", str(tmp_path)])
     assert result.exit_code == 0, result.stderr
     assert "|Y| at 2 m [m/s/N]" in result.stdout
     dataset = read_results(tmp_path / "mobility.nc")
-    soil = SoilProfile.from_values(preset_values("soil", "brussels")["layers"])
-    expected = point_mobility(soil, [5.0, 20.0, 50.0], [2.0, 8.0])
+    expected = point_mobility(brussels_soil, [5.0, 20.0, 50.0], [2.0, 8.0])
     # the command must pass the numbers through untouched (same computation, same inputs)
     np.testing.assert_array_equal(dataset["mobility"].values, expected)
     rows = read_summary_csv(tmp_path / "mobility.csv")
@@ -54,7 +53,7 @@ def test_mobility_bad_inputs_are_one_line(tmp_path):
         assert len(result.stderr.strip().splitlines()) == 1
 
 
-def test_track_soil_mobility_and_receptance(tmp_path):
+def test_track_soil_mobility_and_receptance(tmp_path, brussels_soil):
     result = runner.invoke(app, ["mobility", "--soil", "brussels", "--track", "ballasted_tram_54e1",
                                  "--distance", "4", "--frequency", "10,40", "-o", str(tmp_path)])
     assert result.exit_code == 0, result.stderr
@@ -62,10 +61,9 @@ def test_track_soil_mobility_and_receptance(tmp_path):
     from railvib.track_soil import BallastedTrack, transfer_mobility_dataset
 
     dataset = read_results(tmp_path / "mobility.nc")
-    soil = SoilProfile.from_values(preset_values("soil", "brussels")["layers"])
     track = BallastedTrack(**{k: v for k, v in preset_values("track", "ballasted_tram_54e1").items()
                               if k != "type"})
-    expected = transfer_mobility_dataset(track, soil, [10.0, 40.0], [[4.0, 0.0, 0.0]])
+    expected = transfer_mobility_dataset(track, brussels_soil, [10.0, 40.0], [[4.0, 0.0, 0.0]])
     np.testing.assert_array_equal(dataset["mobility"].values, expected["mobility"].values)
     assert (tmp_path / "mobility.png").stat().st_size > 5000
 

@@ -142,11 +142,10 @@ def test_factory_takes_the_scenario_fields():
         StepUp(height=0.1)
 
 
-def test_scenario_defect_sections_convert():
+def test_scenario_defect_sections_convert(default_case):
     from railvib.contact import from_scenario
-    from railvib.scenario import default_scenario
 
-    sections = default_scenario().defect
+    sections = default_case.defect
     defects = [from_scenario(s) for s in sections]
     assert defects == [StepUp(height=sections[0].height, position=sections[0].position)]
 

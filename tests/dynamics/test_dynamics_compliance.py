@@ -8,7 +8,6 @@ import numpy as np
 from railvib.contact import StepUp
 from railvib.dynamics import compliance, simulate
 from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
-from railvib.vehicle import preset
 
 
 def test_windows_hold_the_inverse_and_drop_only_round_off():
@@ -42,9 +41,9 @@ def test_windows_hold_the_inverse_and_drop_only_round_off():
     np.testing.assert_array_equal(rebuilt[kept], full[kept])
     assert np.all(np.abs(np.where(kept, 0.0, full)) <= compliance.WINDOW_TOLERANCE * peak)
 
-def test_a_passage_with_windows_gives_the_forces_of_the_full_rows(monkeypatch):
+def test_a_passage_with_windows_gives_the_forces_of_the_full_rows(monkeypatch, single_wheel):
     def run():
-        return simulate(preset("single_wheel"), None, [StepUp(height=0.002, position=0.0)],
+        return simulate(single_wheel, None, [StepUp(height=0.002, position=0.0)],
                         30 / 3.6, track_start=-0.3, track_end=0.2)
 
     windowed = run()

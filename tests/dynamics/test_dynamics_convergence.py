@@ -6,15 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _shared import single_wheel
 from railvib.contact import StepDown, StepUp
 from railvib.dynamics import maximum_time_step, simulate
-from railvib.vehicle import preset
 
 SPEED = 30 / 3.6
 
 
 def peaks(defect, dt0, n):
-    wheel = preset("single_wheel")
+    wheel = single_wheel()
     return np.array([float(simulate(wheel, None, [defect], SPEED, time_step=dt0 / 2**k,
                                     track_start=-0.6, track_end=0.3).contact_force.max())
                      for k in range(n)])
@@ -23,7 +23,7 @@ def peaks(defect, dt0, n):
 @pytest.mark.slow
 def test_second_order_convergence_over_a_step_down():
     defect = StepDown(height=0.002, position=0.0)
-    dt0 = maximum_time_step(preset("single_wheel"), None, [defect], SPEED)
+    dt0 = maximum_time_step(single_wheel(), None, [defect], SPEED)
     p = peaks(defect, dt0, 4)
     change = np.abs(np.diff(p))
     assert change[0] < 0.01 * p[0]                       # the issue's criterion
@@ -35,7 +35,7 @@ def test_second_order_convergence_over_a_step_down():
 
 def test_halving_the_default_step_changes_the_peak_by_under_one_percent():
     defect = StepUp(height=0.002, position=0.0)
-    dt0 = maximum_time_step(preset("single_wheel"), None, [defect], SPEED)
+    dt0 = maximum_time_step(single_wheel(), None, [defect], SPEED)
     p = peaks(defect, dt0, 2)
     assert abs(p[1] - p[0]) < 0.01 * p[1]
 
@@ -43,7 +43,7 @@ def test_halving_the_default_step_changes_the_peak_by_under_one_percent():
 def test_rail_mesh_is_converged_at_the_default_density():
     """The default mesh (8 elements per bending wavelength at 1 kHz: 5 per bay here) against
     one 2.4 times finer: the peak force of a step up moves by less than 0.1 %."""
-    wheel = preset("single_wheel")
+    wheel = single_wheel()
     defect = StepUp(height=0.002, position=0.0)
     default = simulate(wheel, None, [defect], SPEED, track_start=-0.6, track_end=0.3)
     fine = simulate(wheel, None, [defect], SPEED, track_start=-0.6, track_end=0.3,
@@ -58,6 +58,6 @@ def test_bad_speed_is_an_input_error():
     from railvib.errors import InputError
 
     with pytest.raises(InputError, match=r"analysis\.speed"):
-        maximum_time_step(preset("single_wheel"), None, [], 0.0)
+        maximum_time_step(single_wheel(), None, [], 0.0)
     with pytest.raises(InputError, match=r"analysis\.speed"):
-        simulate(preset("single_wheel"), None, [], -1.0)
+        simulate(single_wheel(), None, [], -1.0)

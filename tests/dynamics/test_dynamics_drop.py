@@ -11,13 +11,12 @@ import pytest
 from railvib.contact import hertz_constant
 from railvib.dynamics.rigid import rigid_rail_passage
 from railvib.validation.checks.references_dynamics import hertz_impact  # the closed form
-from railvib.vehicle import preset
 
 G = 9.81
 
 
-def test_hertz_drop_against_closed_form():
-    wheel = preset("single_wheel")
+def test_hertz_drop_against_closed_form(single_wheel):
+    wheel = single_wheel
     m = float(wheel.unsprung_mass[0])
     W = float(wheel.static_wheel_loads()[0])              # sprung load + m g
     K = hertz_constant(0.34, 0.3)

@@ -11,7 +11,6 @@ import scipy.integrate
 from railvib.contact import Joint, hertz_constant, irregularities
 from railvib.dynamics import simulate
 from railvib.dynamics.rigid import rigid_rail_passage
-from railvib.vehicle import preset
 
 SPEED = 30 / 3.6
 ALPHA = 0.01                                            # dip angle of each rail end [rad]
@@ -20,8 +19,8 @@ JOINT = Joint(gap=0.005, dip_angle_before=ALPHA, dip_angle_after=ALPHA, dip_leng
 
 
 @pytest.mark.slow
-def test_reduced_model_reproduces_the_single_degree_of_freedom_peak():
-    wheel = preset("single_wheel")
+def test_reduced_model_reproduces_the_single_degree_of_freedom_peak(single_wheel):
+    wheel = single_wheel
     m, W = float(wheel.unsprung_mass[0]), float(wheel.static_wheel_loads()[0])
     K = hertz_constant(0.34, 0.3)
     grid, r = irregularities([JOINT], y_start=-0.7, y_end=0.3, wheel_radius=[0.34])
@@ -62,8 +61,8 @@ def jenkins_p2(*, static_load, unsprung_mass, track_mass, track_stiffness, track
 
 
 @pytest.mark.slow
-def test_full_model_p2_within_the_jenkins_range():
-    wheel = preset("single_wheel")
+def test_full_model_p2_within_the_jenkins_range(single_wheel):
+    wheel = single_wheel
     ds = simulate(wheel, None, [JOINT], SPEED, track_start=-0.8, track_end=0.6)
     t, f = ds.time.values, ds.contact_force[0].values
     P0 = float(ds.static_wheel_load[0])

@@ -9,21 +9,16 @@ import functools
 import numpy as np
 import pytest
 
+from _shared import single_wheel
 from railvib.contact import StepDown, StepUp, WheelFlat
 from railvib.dynamics import maximum_time_step, simulate
-from railvib.vehicle import preset
 
 SPEED = 30 / 3.6
 
 
 @functools.cache
-def wheel():
-    return preset("single_wheel")
-
-
-@functools.cache
 def passage(defect, time_step=None, track_end=0.6):
-    return simulate(wheel(), None, [defect], SPEED, time_step=time_step, track_start=-0.6,
+    return simulate(single_wheel(), None, [defect], SPEED, time_step=time_step, track_start=-0.6,
                     track_end=track_end)
 
 
@@ -103,4 +98,4 @@ def test_result_is_labelled():
         assert key in ds.attrs
     assert ds.attrs["newton_failures"] == 0
     assert ds.attrs["time_step"] == pytest.approx(
-        maximum_time_step(wheel(), None, [StepDown(height=0.002)], SPEED), rel=1e-12)
+        maximum_time_step(single_wheel(), None, [StepDown(height=0.002)], SPEED), rel=1e-12)

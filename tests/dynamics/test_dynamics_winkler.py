@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 from railvib.dynamics import simulate
-from railvib.vehicle import preset
 
 EI, MASS = 4.935e6, 54.8
 SPACING = 0.05
@@ -48,8 +47,8 @@ def test_reference_is_the_classical_static_solution_at_rest():
 
 
 @pytest.mark.slow
-def test_moving_load_matches_winkler_steady_state():
-    wheel = preset("single_wheel")
+def test_moving_load_matches_winkler_steady_state(single_wheel):
+    wheel = single_wheel
     ds = simulate(wheel, TRACK, [], SPEED, foundation=FOUNDATION, time_step=2e-5,
                   track_start=-1.0, track_end=1.0, n_elements_per_bay=1,
                   record_sleepers=[0.5])

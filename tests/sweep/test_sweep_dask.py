@@ -8,6 +8,7 @@ runs in about a second once the site's mobilities are cached.
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import signal
@@ -15,16 +16,15 @@ import subprocess
 import sys
 import textwrap
 import time
-import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 
+from _shared import DEFAULT_DATA
 from railvib.io import cache_keys_of, read_results
 from railvib.pipeline import run_scenario
-from railvib.scenario import default_scenario_text
 from railvib.sweep import expand, make_spec, read_index, sweep
 from railvib.sweep.execution import case_directory
 
@@ -39,7 +39,7 @@ AXES = {"analysis.speed": [12.0, 15.0], "defect.height": [0.001, 0.002]}
 
 
 def cheap_base() -> dict:
-    data = tomllib.loads(default_scenario_text())
+    data = copy.deepcopy(DEFAULT_DATA)
     data["receivers"] = data["receivers"][:2]
     data["vehicle"] = {"preset": "single_wheel"}
     data["track"] = {"preset": "ballasted_tram_54e1", "foundation": dict(TEST_FOUNDATION)}

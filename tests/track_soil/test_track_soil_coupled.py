@@ -6,20 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railvib.scenario import preset_values
-from railvib.soil.layers import SoilProfile
+from _shared import HALFSPACE, TRAM
 from railvib.soil.point_load import point_mobility
 from railvib.soil.rayleigh import halfspace_rayleigh_velocity
 from railvib.track_soil import (
     BallastedTrack,
-    track_from_values,
     track_receptance,
     transfer_mobility,
     transfer_mobility_dataset,
 )
-
-HALFSPACE = SoilProfile.homogeneous(200.0, 400.0, 1900.0, 0.025)
-TRAM = track_from_values(preset_values("track", "ballasted_tram_54e1"))
 
 
 @pytest.fixture(scope="module")

@@ -6,28 +6,25 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _shared import HALFSPACE, TRAM
 from railvib.cache import Cache
 from railvib.errors import InputError
 from railvib.report.transfer_mobility import plot_transfer_mobility
-from railvib.scenario import preset_values
 from railvib.soil.layers import SoilProfile
 from railvib.track_soil import (
     line_source_mobility,
-    track_from_values,
     track_receptance,
     transfer_mobility,
     transfer_mobility_dataset,
 )
 from railvib.track_soil import mobility as mobility_module
 
-SOIL = SoilProfile.homogeneous(200.0, 400.0, 1900.0, 0.025)
-TRACK = track_from_values(preset_values("track", "ballasted_tram_54e1"))
 RECEIVERS = np.array([[3.0, 0.0, 0.0], [6.0, 2.0, 0.0]])
 
 
 @pytest.fixture(scope="module")
 def dataset():
-    return transfer_mobility_dataset(TRACK, SOIL, [10.0, 30.0], RECEIVERS, cache=False)
+    return transfer_mobility_dataset(TRAM, HALFSPACE, [10.0, 30.0], RECEIVERS, cache=False)
 
 
 def test_shapes_units_and_accuracy_attributes(dataset):
@@ -39,7 +36,7 @@ def test_shapes_units_and_accuracy_attributes(dataset):
     assert 0 < dataset.attrs["ky_relative_error"] <= dataset.attrs["tolerance"]
     assert dataset.attrs["n_element"] >= 24
     # the mobility is iω times the displacement: its phase leads by 90° in the static limit
-    slow = transfer_mobility(TRACK, SOIL, [0.2], RECEIVERS[:1], cache=False)[0, 2, 0]
+    slow = transfer_mobility(TRAM, HALFSPACE, [0.2], RECEIVERS[:1], cache=False)[0, 2, 0]
     assert slow.imag > 0 and abs(slow.real) < 0.2 * slow.imag
 
 
@@ -54,7 +51,7 @@ def test_shapes_units_and_accuracy_attributes(dataset):
      "soil damping ratio = 0: must be >= 0.005"),
 ])
 def test_bad_inputs_give_one_line_errors(kwargs, message):
-    args = {"track": TRACK, "soil": SOIL, "frequency": [10.0], "receivers": RECEIVERS}
+    args = {"track": TRAM, "soil": HALFSPACE, "frequency": [10.0], "receivers": RECEIVERS}
     args.update(kwargs)
     with pytest.raises(InputError) as error:
         transfer_mobility(args.pop("track"), args.pop("soil"), args.pop("frequency"),
@@ -65,24 +62,24 @@ def test_bad_inputs_give_one_line_errors(kwargs, message):
 
 def test_a_second_call_reads_the_cache(tmp_path, monkeypatch):
     cache = Cache(tmp_path)
-    first = transfer_mobility(TRACK, SOIL, [20.0], RECEIVERS, cache=cache)
-    rigid = track_receptance(TRACK, None, [20.0], cache=cache)
+    first = transfer_mobility(TRAM, HALFSPACE, [20.0], RECEIVERS, cache=cache)
+    rigid = track_receptance(TRAM, None, [20.0], cache=cache)
     assert cache.info().n_entries == 2
 
     def fail(*args, **kwargs):
         raise AssertionError("recomputed instead of reading the cache")
 
     monkeypatch.setattr(mobility_module, "_solve", fail)
-    np.testing.assert_array_equal(transfer_mobility(TRACK, SOIL, [20.0], RECEIVERS,
+    np.testing.assert_array_equal(transfer_mobility(TRAM, HALFSPACE, [20.0], RECEIVERS,
                                                     cache=cache), first)
-    np.testing.assert_array_equal(track_receptance(TRACK, None, [20.0], cache=cache), rigid)
+    np.testing.assert_array_equal(track_receptance(TRAM, None, [20.0], cache=cache), rigid)
     with pytest.raises(AssertionError, match="recomputed"):     # another frequency: computed
-        transfer_mobility(TRACK, SOIL, [21.0], RECEIVERS, cache=cache)
+        transfer_mobility(TRAM, HALFSPACE, [21.0], RECEIVERS, cache=cache)
 
 
 def test_line_source_mobility_is_the_energy_sum_of_point_mobilities():
     spacing, length = 2.0, 4.0
-    line = line_source_mobility(TRACK, SOIL, [10.0], source_length=length, spacing=spacing,
+    line = line_source_mobility(TRAM, HALFSPACE, [10.0], source_length=length, spacing=spacing,
                                 f_min=10.0, f_max=12.5, frequencies_per_band=2, cache=False)
     assert line["line_mobility"].shape == (1, 2)
     # independently: the point mobilities at y = -2, 0, 2 m, band-averaged |H|², summed × h
@@ -92,7 +89,7 @@ def test_line_source_mobility_is_the_energy_sum_of_point_mobilities():
     for y in np.arange(-length / 2, length / 2 + 1e-9, spacing):
         for i, mid in enumerate(bands_mid):
             f = mid / half * (half**2) ** (np.array([0.25, 0.75]))
-            h = transfer_mobility(TRACK, SOIL, f, [[10.0, abs(y), 0.0]], cache=False)[0, 2]
+            h = transfer_mobility(TRAM, HALFSPACE, f, [[10.0, abs(y), 0.0]], cache=False)[0, 2]
             total[i] += spacing * np.mean(np.abs(h) ** 2)
     # 1e-4: the adaptive k_y panels differ between the two sets of receivers (they share the
     # panels of a frequency), each within its estimate of 1e-3 (observed: 1e-6)

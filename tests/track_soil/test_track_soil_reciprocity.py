@@ -6,14 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railvib.scenario import preset_values
+from _shared import BRUSSELS, TRAM
 from railvib.soil.green import green_wavenumber
-from railvib.soil.layers import SoilProfile
 from railvib.track_soil import mobility as mobility_module
-from railvib.track_soil import radiation, track_from_values
+from railvib.track_soil import radiation
 
-SOIL = SoilProfile.from_values(preset_values("soil", "brussels")["layers"])
-TRAM = track_from_values(preset_values("track", "ballasted_tram_54e1"))
 N_ELEMENT = 12
 RECEIVERS = np.array([[3.0, 0.0, 1.5], [-2.0, 0.0, 2.0], [0.3, 0.0, 1.0]])   # (x, y, z)
 
@@ -24,7 +21,7 @@ def _reciprocal(frequency, ky, receiver, centres, width):
     k_max, step = 60.0 / z_b, 2e-3
     kx = np.arange(-k_max, k_max + step / 2, step)
     k_r = np.hypot(kx, ky)
-    green = green_wavenumber(SOIL, k_r, frequency, source_depth=z_b, receiver_depth=0.0)
+    green = green_wavenumber(BRUSSELS, k_r, frequency, source_depth=z_b, receiver_depth=0.0)
     # G̃_zc at (k_x, -k_y): x, y, z components of the vertical motion per horizontal or
     # vertical load at depth
     g = np.stack([kx / k_r * green.zr, -ky / k_r * green.zr, green.zz])          # (3, n_k)
@@ -73,7 +70,7 @@ def test_radiated_field_is_reciprocal_to_a_load_at_the_receiver(frequency, ky, n
     :math:`e^{-2\pi \delta / h}` with δ the distance of the nearest (damped) pole from the real
     axis (δ ≈ β k_R ≈ 0.05 rad/m here, h = 2e-3 rad/m: negligible).
     """
-    integrand, *_ = mobility_module.coupled_integrand(TRAM, SOIL, np.array([frequency]),
+    integrand, *_ = mobility_module.coupled_integrand(TRAM, BRUSSELS, np.array([frequency]),
                                                       RECEIVERS, "both_rails", n_element)
     # state 1 for each element: unit traction on element j (an asymmetric load, so both the
     # symmetric and the antisymmetric halves of the load transform are used)

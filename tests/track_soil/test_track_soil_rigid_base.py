@@ -51,11 +51,6 @@ def _ballasted_antisymmetric(track, frequency):
     return _closed_form(ei, support)
 
 
-@pytest.fixture(scope="module")
-def tram_track():
-    return track_from_values(preset_values("track", "ballasted_tram_54e1"))
-
-
 FREQUENCY = np.geomspace(1.0, 2000.0, 120)
 
 

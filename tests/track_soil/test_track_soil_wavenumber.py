@@ -7,15 +7,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _shared import TRAM
 from railvib.cache import Cache
 from railvib.errors import InputError
 from railvib.propagation.symmetry import full_wavenumber_grid
-from railvib.scenario import preset_values
 from railvib.soil.layers import SoilProfile
 from railvib.soil.rayleigh import halfspace_rayleigh_velocity
 from railvib.track_soil import mobility as mobility_module
 from railvib.track_soil import (
-    track_from_values,
     track_receptance,
     transfer_mobility,
     transfer_mobility_wavenumber,
@@ -23,7 +22,6 @@ from railvib.track_soil import (
 
 DAMPING = 0.05
 SOIL = SoilProfile.homogeneous(200.0, 400.0, 1900.0, DAMPING)
-TRAM = track_from_values(preset_values("track", "ballasted_tram_54e1"))
 FREQUENCY = np.array([30.0, 80.0])
 RECEIVERS_XZ = np.array([[4.0, 0.0], [8.0, 1.0]])
 K_STEP, K_MAX = 0.02, 12.0

@@ -8,14 +8,14 @@ import math
 import numpy as np
 import xarray as xr
 
+from _shared import DEFAULT_SCENARIO
 from railvib.report.defect_figure import defect_figure
-from railvib.scenario import default_scenario
 
 RADIUS = 0.34  # [m]
 
 
 def _dataset(defects):
-    data = json.loads(default_scenario().to_json())
+    data = json.loads(DEFAULT_SCENARIO.to_json())
     data["defect"] = defects
     return xr.Dataset({"wheel_radius": ("wheel", [RADIUS, RADIUS], {"units": "m"})},
                       attrs={"scenario": json.dumps(data)})

@@ -8,11 +8,10 @@ import tomllib
 
 import pytest
 
+from _shared import DEFAULT_DATA
 from railvib.errors import InputError
 from railvib.scenario import (
     Scenario,
-    default_scenario,
-    default_scenario_text,
     library,
     preset_names,
     preset_values,
@@ -21,11 +20,9 @@ from railvib.scenario import (
 from railvib.scenario.presets import preset_provenance
 from railvib.scenario.template import scenario_template
 
-DEFAULT = tomllib.loads(default_scenario_text())
 
-
-def test_default_case_is_the_paper_case():
-    scenario = default_scenario()
+def test_default_case_is_the_paper_case(default_case):
+    scenario = default_case
     assert scenario.vehicle.preset == "t2000"
     assert scenario.analysis.speed_kmh == pytest.approx(30.0, rel=1e-12)
     assert scenario.defect[0].type == "step_up"
@@ -33,8 +30,8 @@ def test_default_case_is_the_paper_case():
     assert [r.x for r in scenario.receivers] == [2.725, 4.725, 8.725, 16.725, 32.725]
 
 
-def test_a_preset_name_expands_to_its_values():
-    scenario = default_scenario()
+def test_a_preset_name_expands_to_its_values(default_case):
+    scenario = default_case
     values = preset_values("track", "ballasted_tram_54e1")
     assert scenario.track.pad_stiffness == values["pad_stiffness"]
     assert scenario.track.preset == "ballasted_tram_54e1"
@@ -42,7 +39,7 @@ def test_a_preset_name_expands_to_its_values():
 
 
 def test_single_fields_override_the_preset():
-    data = {**DEFAULT, "track": {"preset": "ballasted_tram_54e1", "pad_stiffness": 3e8}}
+    data = {**DEFAULT_DATA, "track": {"preset": "ballasted_tram_54e1", "pad_stiffness": 3e8}}
     scenario = scenario_from_dict(data)
     assert scenario.track.pad_stiffness == 3e8
     assert scenario.track.sleeper_mass == preset_values("track", "ballasted_tram_54e1")["sleeper_mass"]
@@ -50,24 +47,24 @@ def test_single_fields_override_the_preset():
 
 def test_a_section_given_in_full_needs_no_preset():
     full = preset_values("track", "embedded_tram_grooved")
-    scenario = scenario_from_dict({**DEFAULT, "track": full})
+    scenario = scenario_from_dict({**DEFAULT_DATA, "track": full})
     assert scenario.track.type == "slab" and scenario.track.preset is None
     assert scenario.track.footprint_width == full["slab_width"]
 
 
 def test_track_geometry_is_checked_at_the_scenario_path():
-    data = {**DEFAULT, "track": {"preset": "ballasted_tram_54e1", "sleeper_length": 1.2}}
+    data = {**DEFAULT_DATA, "track": {"preset": "ballasted_tram_54e1", "sleeper_length": 1.2}}
     with pytest.raises(InputError, match=r"^track\.sleeper_length = 1\.2 \[m\]: must be > gauge "
                                          r"= 1\.435 m \(the rails sit on the sleeper\)$"):
         scenario_from_dict(data)
     slab = {**preset_values("track", "embedded_tram_grooved"), "slab_width": 1.0}
     with pytest.raises(InputError, match=r"^track\.slab_width = 1 \[m\]: must be > gauge"):
-        scenario_from_dict({**DEFAULT, "track": slab})
+        scenario_from_dict({**DEFAULT_DATA, "track": slab})
 
 
 def test_poisson_ratio_gives_the_compression_speed():
     layer = {"shear_wave_velocity": 100.0, "poisson_ratio": 0.25, "density": 1800.0}
-    scenario = scenario_from_dict({**DEFAULT, "soil": {"layers": [layer]}})
+    scenario = scenario_from_dict({**DEFAULT_DATA, "soil": {"layers": [layer]}})
     # Cp / Cs = sqrt(2 (1 - nu) / (1 - 2 nu)) = sqrt(3) for nu = 1/4
     assert scenario.soil.layers[0].cp == pytest.approx(100.0 * math.sqrt(3.0), rel=1e-14)
 
@@ -75,26 +72,26 @@ def test_poisson_ratio_gives_the_compression_speed():
 def test_several_defects_in_an_array_of_tables():
     defects = [{"type": "step_down", "height": 0.001, "position": 1.0},
                {"type": "dipped_weld", "depth": 0.002, "length": 0.6, "position": 5.0}]
-    scenario = scenario_from_dict({**DEFAULT, "defect": defects})
+    scenario = scenario_from_dict({**DEFAULT_DATA, "defect": defects})
     assert [d.type for d in scenario.defect] == ["step_down", "dipped_weld"]
     with pytest.raises(InputError, match=r"^defect\[1\]\.length = -1 \[m\]: must be > 0$"):
-        scenario_from_dict({**DEFAULT, "defect": [defects[0], {**defects[1], "length": -1.0}]})
+        scenario_from_dict({**DEFAULT_DATA, "defect": [defects[0], {**defects[1], "length": -1.0}]})
 
 
 def test_wheel_flat_needs_length_or_depth():
     with pytest.raises(InputError, match="give exactly one of length and depth"):
-        scenario_from_dict({**DEFAULT, "defect": {"type": "wheel_flat", "wheel": 2}})
+        scenario_from_dict({**DEFAULT_DATA, "defect": {"type": "wheel_flat", "wheel": 2}})
 
 
-def test_the_stored_json_is_the_resolved_scenario():
-    scenario = default_scenario()
+def test_the_stored_json_is_the_resolved_scenario(default_case):
+    scenario = default_case
     stored = json.loads(scenario.to_json())
     assert stored["track"]["pad_stiffness"] == scenario.track.pad_stiffness
     assert Scenario.model_validate(stored) == scenario
 
 
-def test_template_reads_back_as_the_default_case():
-    assert scenario_from_dict(tomllib.loads(scenario_template())) == default_scenario()
+def test_template_reads_back_as_the_default_case(default_case):
+    assert scenario_from_dict(tomllib.loads(scenario_template())) == default_case
 
 
 def test_template_documents_every_field_with_its_unit():
@@ -124,9 +121,9 @@ def test_every_preset_value_has_a_source_or_is_labelled_an_estimate(kind):
 
 def test_every_preset_is_a_valid_scenario_section():
     for name in preset_names("track"):
-        assert scenario_from_dict({**DEFAULT, "track": name}).track.preset == name
+        assert scenario_from_dict({**DEFAULT_DATA, "track": name}).track.preset == name
     for name in preset_names("soil"):
-        assert scenario_from_dict({**DEFAULT, "soil": name}).soil.preset == name
+        assert scenario_from_dict({**DEFAULT_DATA, "soil": name}).soil.preset == name
 
 
 def test_library_lists_every_kind():

@@ -17,9 +17,9 @@ import typer
 
 from railvib._version import __version__
 from railvib.cli import assessment, cache, mobility, scenario_files, sweep, validation
-from railvib.cli.console import EXIT_INPUT, EXIT_NOT_IMPLEMENTED, handle_errors, out
+from railvib.cli.console import out
 
-__all__ = ["EXIT_INPUT", "EXIT_NOT_IMPLEMENTED", "app", "handle_errors", "main", "out"]
+__all__ = ["app", "main"]
 
 app = typer.Typer(
     name="railvib", no_args_is_help=True, add_completion=False,

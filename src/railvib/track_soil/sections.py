@@ -128,11 +128,6 @@ class BallastedTrack:
                              f"must be < sleeper_spacing = {self.sleeper_spacing:g} m", unit="m")
 
     @property
-    def support_spacing(self) -> float:
-        """Distance d between rail supports [m] (the sleeper spacing)."""
-        return self.sleeper_spacing
-
-    @property
     def pad_stiffness_per_length(self) -> float:
         """Smeared pad stiffness under one rail, k_p / d [N/m^2]."""
         return self.pad_stiffness / self.sleeper_spacing
@@ -208,11 +203,6 @@ class SlabTrack:
             raise InputError("slab_width", self.slab_width,
                              f"must be > gauge = {self.gauge:g} m (the rails sit on the slab)",
                              unit="m")
-
-    @property
-    def support_spacing(self) -> float:
-        """Distance d between rail fastenings [m]."""
-        return self.fastening_spacing
 
     @property
     def pad_stiffness_per_length(self) -> float:

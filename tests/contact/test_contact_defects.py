@@ -142,11 +142,10 @@ def test_factory_takes_the_scenario_fields():
         StepUp(height=0.1)
 
 
-def test_scenario_defect_sections_convert():
+def test_scenario_defect_sections_convert(default_case):
     from railvib.contact import from_scenario
-    from railvib.scenario import default_scenario
 
-    sections = default_scenario().defect
+    sections = default_case.defect
     defects = [from_scenario(s) for s in sections]
     assert defects == [StepUp(height=sections[0].height, position=sections[0].position)]
 
@@ -154,8 +153,10 @@ def test_scenario_defect_sections_convert():
 def test_every_defect_draws_itself():
     import matplotlib
 
+    from railvib.report.defect_drawing import draw_defect
+
     matplotlib.use("Agg")
     for defect in (StepUp(height=0.002), Joint(gap=0.01, dip_angle_before=0.005),
                    DippedWeld(depth=0.001, length=0.4), Crossing(depth=0.002)):
-        ax = defect.draw()
+        ax = draw_defect(defect)
         assert len(ax.lines) == 2

@@ -9,10 +9,10 @@ import functools
 import numpy as np
 import pytest
 
+from _shared import single_wheel
 from railvib.contact import StepDown, StepUp, WheelFlat
 from railvib.dynamics import maximum_time_step, simulate
 from railvib.validation.checks.references_dynamics import preset_passage_track
-from railvib.vehicle import preset
 
 TRACK, FOUNDATION = preset_passage_track()   # the default track, Lysmer foundation estimate
 
@@ -20,14 +20,9 @@ SPEED = 30 / 3.6
 
 
 @functools.cache
-def wheel():
-    return preset("single_wheel")
-
-
-@functools.cache
 def passage(defect, time_step=None, track_end=0.6):
-    return simulate(wheel(), TRACK, [defect], SPEED, foundation=FOUNDATION, time_step=time_step,
-                    track_start=-0.6, track_end=track_end)
+    return simulate(single_wheel(), TRACK, [defect], SPEED, foundation=FOUNDATION,
+                    time_step=time_step, track_start=-0.6, track_end=track_end)
 
 
 def arrival(ds, y):
@@ -106,4 +101,4 @@ def test_result_is_labelled():
         assert key in ds.attrs
     assert ds.attrs["newton_failures"] == 0
     assert ds.attrs["time_step"] == pytest.approx(
-        maximum_time_step(wheel(), TRACK, [StepDown(height=0.002)], SPEED), rel=1e-12)
+        maximum_time_step(single_wheel(), TRACK, [StepDown(height=0.002)], SPEED), rel=1e-12)

@@ -6,15 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _shared import BRUSSELS as SOIL
+from _shared import TRAM as TRACK
 from railvib.cache import Cache
 from railvib.pipeline.mobilities import transfer_mobilities
-from railvib.scenario import preset_values
-from railvib.soil.layers import SoilProfile
 from railvib.track_soil import mobility as mobility_module
-from railvib.track_soil import track_from_values
 
-TRACK = track_from_values(preset_values("track", "ballasted_tram_54e1"))
-SOIL = SoilProfile.from_values(preset_values("soil", "brussels")["layers"])
 RECEIVERS = np.array([[4.0, 0.0, 0.0], [8.0, 2.0, 0.0]])
 
 

@@ -8,7 +8,9 @@ Data flow (one module each): sections → track_model (cross-section equations p
 green_table (soil Green's functions, tabulated) → interface (boundary elements, footprint
 stiffness) → coupled (the coupled system per (k_y, ω)) → radiation (field at receivers) →
 quadrature (k_x and adaptive k_y integrals) → mobility (public functions) →
-line_source, plots; wavenumber (the mobilities in the k_y domain, for the moving source).
+line_source; wavenumber (the mobilities in the k_y domain, for the moving source). The figure
+of the mobilities is :func:`railvib.report.transfer_mobility.plot_transfer_mobility`; the
+pipeline caches the mobilities (:mod:`railvib.pipeline.mobilities`).
 """
 
 from railvib._lazy import lazy_exports
@@ -16,10 +18,10 @@ from railvib.track_soil.sections import BallastedTrack, SlabTrack, track_from_va
 
 # the solvers import numba and scipy: on first use (railvib._lazy)
 __getattr__, __dir__ = lazy_exports(__name__, {
-    "line_source_mobility": "line_source", "plot_mobility": "plots",
+    "line_source_mobility": "line_source",
     "track_receptance": "mobility", "transfer_mobility": "mobility",
     "transfer_mobility_dataset": "mobility", "transfer_mobility_wavenumber": "wavenumber"})
 
-__all__ = ["BallastedTrack", "SlabTrack", "line_source_mobility", "plot_mobility",
+__all__ = ["BallastedTrack", "SlabTrack", "line_source_mobility",
            "track_from_values", "track_receptance", "transfer_mobility",
            "transfer_mobility_dataset", "transfer_mobility_wavenumber"]

@@ -16,12 +16,12 @@ resolved by the 8-point rule) up to K = max(2.6 k_0, 20/D), D the smallest clear
 receiver from the footprint (horizontal distance to its edge or depth); the factor
 e^{−ik_x x_r} is integrated exactly (Filon–Gauss), so far receivers cost no more nodes.
 One compiled kernel does it all per (frequency, k_y) pair (one pair per thread), in real
-arithmetic on rows over the k_x nodes (vectorised): the load transform from tabulated
-2cos(k_x x_j) N̂(k_x), 2sin(k_x x_j) N̂(k_x) (four elements per pass over the nodes; the
-antisymmetric part only for a load that has one), the Green's functions of each receiver
-depth (the table interval found once per node, by walking along the nondecreasing nodes), the
-products G P, the sums over the nodes with the Filon factors C, D, k_x C, k_x D of each
-receiver, and the tail terms (the tail amplitudes once per depth).
+arithmetic on rows over the k_x nodes (vectorised), one inlined helper per stage: the load
+transform from tabulated 2cos(k_x x_j) N̂(k_x), 2sin(k_x x_j) N̂(k_x) (four elements per pass
+over the nodes; the antisymmetric part only for a load that has one), the Green's functions
+of each receiver depth (the table interval found once per node, by walking along the
+nondecreasing nodes), the products G P, the sums over the nodes with the Filon factors C, D,
+k_x C, k_x D of each receiver, and the tail terms (the tail amplitudes once per depth).
 
 Beyond K the integrand is not negligible in the quasi-static range (G ~ 1/k does not decay and
 the footprint's transform decays slowly): writing the load transform by element edges ξ_e,
@@ -204,6 +204,148 @@ def _add_four(acc_re, acc_im, c_0, c_1, c_2, c_3, row_0, row_1, row_2, row_3):
                                                                     + c_3.imag * row_3[n])
 
 
+@nb.njit(cache=True, inline="always")
+def _load_transform(t, phase_cos, phase_sin, ps_re, ps_im, qa_re, qa_im):
+    """The load transform on the nodes of one frequency, P_s = Σ_j s_j 2cos(k_x x_j) N̂ and
+    Q_a = Σ_j a_j 2sin(k_x x_j) N̂ over the left half of the mesh (the rows phase_cos,
+    phase_sin, shape (n_e/2, n_node)), with s_j, a_j the symmetric and antisymmetric halves of
+    the tractions t (n_e,): into the rows ps_*, qa_* (real and imaginary parts apart).
+    Returns whether the load has an antisymmetric part; Q_a is computed only then."""
+    n_e = t.shape[0]
+    half = n_e // 2
+    ps_re[:] = 0.0
+    ps_im[:] = 0.0
+    qa_re[:] = 0.0
+    qa_im[:] = 0.0
+    has_anti = False
+    for j in range(half):
+        if t[j] != t[n_e - 1 - j]:
+            has_anti = True
+    # four elements per pass over the nodes (a quarter of the loads and stores of the
+    # sums); past the last element the coefficients are 0
+    for j in range(0, half, 4):
+        j_1 = min(j + 1, half - 1)
+        j_2 = min(j + 2, half - 1)
+        j_3 = min(j + 3, half - 1)
+        c_0 = 0.5 * (t[j] + t[n_e - 1 - j])
+        c_1 = 0.5 * (t[j_1] + t[n_e - 1 - j_1]) if j + 1 < half else 0j
+        c_2 = 0.5 * (t[j_2] + t[n_e - 1 - j_2]) if j + 2 < half else 0j
+        c_3 = 0.5 * (t[j_3] + t[n_e - 1 - j_3]) if j + 3 < half else 0j
+        _add_four(ps_re, ps_im, c_0, c_1, c_2, c_3, phase_cos[j], phase_cos[j_1],
+                  phase_cos[j_2], phase_cos[j_3])
+        if has_anti:
+            c_0 = 0.5 * (t[j] - t[n_e - 1 - j])
+            c_1 = 0.5 * (t[j_1] - t[n_e - 1 - j_1]) if j + 1 < half else 0j
+            c_2 = 0.5 * (t[j_2] - t[n_e - 1 - j_2]) if j + 2 < half else 0j
+            c_3 = 0.5 * (t[j_3] - t[n_e - 1 - j_3]) if j + 3 < half else 0j
+            _add_four(qa_re, qa_im, c_0, c_1, c_2, c_3, phase_sin[j], phase_sin[j_1],
+                      phase_sin[j_2], phase_sin[j_3])
+    return has_anti
+
+
+@nb.njit(cache=True, inline="always")
+def _radial_wavenumbers(kx, ky, inv_k0, kappa, inv_kr, inv_kr2):
+    """k_r = (k_x² + k_y²)^½ on the nodes kx: κ = k_r / k_0, 1/k_r and 1/k_r² into the rows."""
+    ky2 = ky * ky
+    for n in range(kx.shape[0]):
+        k_r = math.sqrt(kx[n] * kx[n] + ky2)
+        inv_kr[n] = 1.0 / k_r
+        inv_kr2[n] = inv_kr[n] * inv_kr[n]
+        kappa[n] = k_r * inv_k0
+
+
+@nb.njit(cache=True, inline="always")
+def _green_products(gr_re, gr_im, gz_re, gz_im, p_re, p_im, a_re, a_im, b_re, b_im):
+    """The products a = (G_rz/k_r) P and b = G_zz P on the nodes, for one part P of the load
+    transform (P_s or Q_a); complex rows as real and imaginary parts."""
+    for n in range(p_re.shape[0]):
+        a_re[n] = gr_re[n] * p_re[n] - gr_im[n] * p_im[n]
+        a_im[n] = gr_re[n] * p_im[n] + gr_im[n] * p_re[n]
+        b_re[n] = gz_re[n] * p_re[n] - gz_im[n] * p_im[n]
+        b_im[n] = gz_re[n] * p_im[n] + gz_im[n] * p_re[n]
+
+
+@nb.njit(cache=True, inline="always")
+def _node_sums(products, has_anti, w_c, w_d, w_ckx, w_dkx):
+    """The k_x integrals at one receiver as sums over the nodes with its Filon factors (C, D,
+    k_x C, k_x D): (x, y, z) before the factors i, k_y and 1 of the components. `products`
+    holds the rows (G_rz/k_r) P_s, G_zz P_s, (G_rz/k_r) Q_a, G_zz Q_a, each as real and imaginary
+    parts (shape (8, n_node)); the Q_a rows are read only if `has_anti`."""
+    a_re, a_im, b_re, b_im = products[0], products[1], products[2], products[3]
+    c_re, c_im, e_re, e_im = products[4], products[5], products[6], products[7]
+    x_re = 0.0
+    x_im = 0.0
+    y_re = 0.0
+    y_im = 0.0
+    z_re = 0.0
+    z_im = 0.0
+    for n in range(w_c.shape[0]):
+        x_re += a_re[n] * w_dkx[n]
+        x_im += a_im[n] * w_dkx[n]
+        y_re += a_re[n] * w_c[n]
+        y_im += a_im[n] * w_c[n]
+        z_re += b_re[n] * w_c[n]
+        z_im += b_im[n] * w_c[n]
+    if has_anti:
+        for n in range(w_c.shape[0]):
+            x_re += c_re[n] * w_ckx[n]
+            x_im += c_im[n] * w_ckx[n]
+            y_re -= c_re[n] * w_d[n]
+            y_im -= c_im[n] * w_d[n]
+            z_re -= e_re[n] * w_d[n]
+            z_im -= e_im[n] * w_d[n]
+    return complex(x_re, x_im), complex(y_re, y_im), complex(z_re, z_im)
+
+
+@nb.njit(cache=True, inline="always")
+def _tail_amplitudes(coefficients, end_value, kappa_nodes, step, n_uniform, depth_tables, f,
+                     k0, k_end, ky, amp):
+    """The tail amplitudes a_c = G_c/(ik) (G_x = G_rz k/k_r, G_y = G_rz k_y/k_r, G_z = G_zz)
+    at k = K, K(1 − _STEP) and K(1 + _STEP) for each depth, into amp (n_depth, 3 points,
+    3 components)."""
+    for d in range(depth_tables.shape[0]):
+        for i_point in range(3):
+            if i_point == 1:
+                k = k_end * (1.0 - _STEP)
+            elif i_point == 2:
+                k = k_end * (1.0 + _STEP)
+            else:
+                k = k_end
+            k_r = math.hypot(k, ky)
+            gz, gr = _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform,
+                                 depth_tables[d, 0], depth_tables[d, 1], f, k_r, k0)
+            amp[d, i_point, 0] = gr * k / (1j * k)
+            amp[d, i_point, 1] = gr * ky / (1j * k)
+            amp[d, i_point, 2] = gz / (1j * k)
+
+
+@nb.njit(cache=True, inline="always")
+def _add_tail(t, edge_factor, edge_factor_2, amp, k_end, acc):
+    """acc (3,) += the tail beyond K at one receiver, by its two endpoint terms: the sums over
+    the element edges of c_e e^{±iKd}/(id) and c_e e^{±iKd}/(id)² (edge_factor, edge_factor_2
+    (n_e + 1,) and their conjugates; c_e = t_{e−1} − t_e, t_{−1} = t_{n_e} = 0) times the
+    amplitudes a and their derivatives da/dk from amp (3 points, 3 components) of the
+    receiver's depth; G_x is odd in k_x, G_y and G_z even."""
+    n_e = t.shape[0]
+    plus1 = 0j
+    minus1 = 0j
+    plus2 = 0j
+    minus2 = 0j
+    for e in range(n_e + 1):
+        c = (t[e - 1] if e > 0 else 0j) - (t[e] if e < n_e else 0j)
+        e1 = edge_factor[e]
+        e2 = edge_factor_2[e]
+        plus1 += c * e1
+        minus1 += c * e1.conjugate()
+        plus2 += c * e2
+        minus2 += c * e2.conjugate()
+    for c in range(3):
+        parity = -1.0 if c == 0 else 1.0
+        a = amp[0, c]
+        da = (amp[2, c] - amp[1, c]) / (2.0 * _STEP * k_end)
+        acc[c] += -a * (plus1 - parity * minus1) + da * (plus2 - parity * minus2)
+
+
 @nb.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
 def _field_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, reference,
                   depth_tables, depth_index, freq_index, ky, tractions, kx_nodes,
@@ -212,156 +354,59 @@ def _field_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, referen
     """``out[q, p, r, c]``: the k_x integral of the module docstring, per (frequency, k_y) pair
     (one pair per thread), in real arithmetic on rows of nodes (vectorised; the sums may be
     reassociated): the load transform P(±k_x) = P_s ± i Q_a from the symmetric and
-    antisymmetric halves of the tractions, the Green's functions of each depth
-    (:func:`~railvib.track_soil.green_table.spline_row`), the products G P_s and G Q_a, then per
-    receiver the node sums with the Filon factors (with W⁻ = conj W⁺: W⁻P(k) + W⁺P(−k) =
-    C P_s − D Q_a and W⁻P(k) − W⁺P(−k) = i (D P_s + C Q_a); G_x(−k) = −G_x(k), G_y and G_z
-    even), and the tail beyond K by its two endpoint terms."""
+    antisymmetric halves of the tractions (:func:`_load_transform`), the Green's functions of
+    each depth (:func:`~railvib.track_soil.green_table.spline_row`), the products G P_s and
+    G Q_a (:func:`_green_products`), then per receiver the node sums with the Filon factors
+    (:func:`_node_sums`; with W⁻ = conj W⁺: W⁻P(k) + W⁺P(−k) = C P_s − D Q_a and
+    W⁻P(k) − W⁺P(−k) = i (D P_s + C Q_a); G_x(−k) = −G_x(k), G_y and G_z even), and the tail
+    beyond K by its two endpoint terms (:func:`_tail_amplitudes`, :func:`_add_tail`)."""
     n_q, n_p = ky.shape
     n_node = kx_nodes.shape[1]
-    n_e = tractions.shape[2]
-    half = n_e // 2
     n_depth = depth_tables.shape[0]
     n_rec = depth_index.shape[0]
     for qp in nb.prange(n_q * n_p):
         q = qp // n_p
         p = qp % n_p
         f = freq_index[q]
-        inv_k0 = 1.0 / reference[f]
         kyv = ky[q, p]
         t = tractions[q, p]
-        # load transform on the nodes: P_s = Σ_j s_j 2cos(k x_j) N̂, Q_a = Σ_j a_j 2sin(k x_j) N̂
         work = np.empty((19, n_node))          # one allocation per pair for the node rows
         ps_re, ps_im, qa_re, qa_im = work[0], work[1], work[2], work[3]
-        ps_re[:] = 0.0
-        ps_im[:] = 0.0
-        qa_re[:] = 0.0
-        qa_im[:] = 0.0
-        has_anti = False
-        for j in range(half):
-            if t[j] != t[n_e - 1 - j]:
-                has_anti = True
-        # four elements per pass over the nodes (a quarter of the loads and stores of the
-        # sums); past the last element the coefficients are 0
-        for j in range(0, half, 4):
-            j_1 = min(j + 1, half - 1)
-            j_2 = min(j + 2, half - 1)
-            j_3 = min(j + 3, half - 1)
-            c_0 = 0.5 * (t[j] + t[n_e - 1 - j])
-            c_1 = 0.5 * (t[j_1] + t[n_e - 1 - j_1]) if j + 1 < half else 0j
-            c_2 = 0.5 * (t[j_2] + t[n_e - 1 - j_2]) if j + 2 < half else 0j
-            c_3 = 0.5 * (t[j_3] + t[n_e - 1 - j_3]) if j + 3 < half else 0j
-            _add_four(ps_re, ps_im, c_0, c_1, c_2, c_3, phase_cos[f, j], phase_cos[f, j_1],
-                      phase_cos[f, j_2], phase_cos[f, j_3])
-            if has_anti:
-                c_0 = 0.5 * (t[j] - t[n_e - 1 - j])
-                c_1 = 0.5 * (t[j_1] - t[n_e - 1 - j_1]) if j + 1 < half else 0j
-                c_2 = 0.5 * (t[j_2] - t[n_e - 1 - j_2]) if j + 2 < half else 0j
-                c_3 = 0.5 * (t[j_3] - t[n_e - 1 - j_3]) if j + 3 < half else 0j
-                _add_four(qa_re, qa_im, c_0, c_1, c_2, c_3, phase_sin[f, j], phase_sin[f, j_1],
-                          phase_sin[f, j_2], phase_sin[f, j_3])
-        kx = kx_nodes[f]
+        has_anti = _load_transform(t, phase_cos[f], phase_sin[f], ps_re, ps_im, qa_re, qa_im)
         kappa, inv_kr, inv_kr2 = work[4], work[5], work[6]
         index = np.empty(n_node, dtype=np.int64)
-        ky2 = kyv * kyv
-        for n in range(n_node):
-            k_r = math.sqrt(kx[n] * kx[n] + ky2)
-            inv_kr[n] = 1.0 / k_r
-            inv_kr2[n] = inv_kr[n] * inv_kr[n]
-            kappa[n] = k_r * inv_k0
+        _radial_wavenumbers(kx_nodes[f], kyv, 1.0 / reference[f], kappa, inv_kr, inv_kr2)
         row_intervals(kappa_nodes, step, n_uniform, kappa, index)
         gz_re, gz_im, gr_re, gr_im = work[7], work[8], work[9], work[10]
-        # products G P_s (a: G_rz, b: G_zz) and G Q_a (c: G_rz, e: G_zz), per depth
-        a_re, a_im, b_re, b_im = work[11], work[12], work[13], work[14]
-        c_re, c_im, e_re, e_im = work[15], work[16], work[17], work[18]
+        # products G P_s (rows 11-14: G_rz/k_r, G_zz) and G Q_a (rows 15-18), per depth
+        products = work[11:19]
         acc = np.zeros((n_rec, 3), dtype=np.complex128)
         for d in range(n_depth):
             spline_row(coefficients, end_value, kappa_nodes, depth_tables[d, 0], f, index,
                        kappa, inv_kr, gz_re, gz_im)
             spline_row(coefficients, end_value, kappa_nodes, depth_tables[d, 1], f, index,
                        kappa, inv_kr2, gr_re, gr_im)
-            for n in range(n_node):
-                a_re[n] = gr_re[n] * ps_re[n] - gr_im[n] * ps_im[n]
-                a_im[n] = gr_re[n] * ps_im[n] + gr_im[n] * ps_re[n]
-                b_re[n] = gz_re[n] * ps_re[n] - gz_im[n] * ps_im[n]
-                b_im[n] = gz_re[n] * ps_im[n] + gz_im[n] * ps_re[n]
+            _green_products(gr_re, gr_im, gz_re, gz_im, ps_re, ps_im, products[0],
+                            products[1], products[2], products[3])
             if has_anti:
-                for n in range(n_node):
-                    c_re[n] = gr_re[n] * qa_re[n] - gr_im[n] * qa_im[n]
-                    c_im[n] = gr_re[n] * qa_im[n] + gr_im[n] * qa_re[n]
-                    e_re[n] = gz_re[n] * qa_re[n] - gz_im[n] * qa_im[n]
-                    e_im[n] = gz_re[n] * qa_im[n] + gz_im[n] * qa_re[n]
+                _green_products(gr_re, gr_im, gz_re, gz_im, qa_re, qa_im, products[4],
+                                products[5], products[6], products[7])
             for r in range(n_rec):
                 if depth_index[r] != d:
                     continue
-                w_c = weight_even[f, r]
-                w_d = weight_odd[f, r]
-                w_ckx = weight_even_kx[f, r]
-                w_dkx = weight_odd_kx[f, r]
-                x_re = 0.0
-                x_im = 0.0
-                y_re = 0.0
-                y_im = 0.0
-                z_re = 0.0
-                z_im = 0.0
-                for n in range(n_node):
-                    x_re += a_re[n] * w_dkx[n]
-                    x_im += a_im[n] * w_dkx[n]
-                    y_re += a_re[n] * w_c[n]
-                    y_im += a_im[n] * w_c[n]
-                    z_re += b_re[n] * w_c[n]
-                    z_im += b_im[n] * w_c[n]
-                if has_anti:
-                    for n in range(n_node):
-                        x_re += c_re[n] * w_ckx[n]
-                        x_im += c_im[n] * w_ckx[n]
-                        y_re -= c_re[n] * w_d[n]
-                        y_im -= c_im[n] * w_d[n]
-                        z_re -= e_re[n] * w_d[n]
-                        z_im -= e_im[n] * w_d[n]
-                acc[r, 0] = 1j * complex(x_re, x_im)
-                acc[r, 1] = kyv * complex(y_re, y_im)
-                acc[r, 2] = complex(z_re, z_im)
-        # the tail beyond K: edge coefficients c_e = t_{e-1} - t_e (t_{-1} = t_{n_e} = 0);
-        # the amplitudes G_c/(ik) at K and K(1 ± step), once per depth
+                x, y, z = _node_sums(products, has_anti, weight_even[f, r], weight_odd[f, r],
+                                     weight_even_kx[f, r], weight_odd_kx[f, r])
+                acc[r, 0] = 1j * x
+                acc[r, 1] = kyv * y
+                acc[r, 2] = z
+        # the tail beyond K, with the amplitudes once per depth
         k_end = kx_end[f, 0]
         amp = np.empty((n_depth, 3, 3), dtype=np.complex128)         # (depth, point, component)
-        for d in range(n_depth):
-            for i_point in range(3):
-                if i_point == 1:
-                    k = k_end * (1.0 - _STEP)
-                elif i_point == 2:
-                    k = k_end * (1.0 + _STEP)
-                else:
-                    k = k_end
-                k_r = math.hypot(k, kyv)
-                gz, gr = _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform,
-                                     depth_tables[d, 0], depth_tables[d, 1], f, k_r,
-                                     reference[f])
-                amp[d, i_point, 0] = gr * k / (1j * k)
-                amp[d, i_point, 1] = gr * kyv / (1j * k)
-                amp[d, i_point, 2] = gz / (1j * k)
+        _tail_amplitudes(coefficients, end_value, kappa_nodes, step, n_uniform, depth_tables,
+                         f, reference[f], k_end, kyv, amp)
         for r in range(n_rec):
-            plus1 = 0j
-            minus1 = 0j
-            plus2 = 0j
-            minus2 = 0j
-            e1_row = edge_factor[f, r]
-            e2_row = edge_factor_2[f, r]
-            for e in range(n_e + 1):
-                c = (t[e - 1] if e > 0 else 0j) - (t[e] if e < n_e else 0j)
-                e1 = e1_row[e]
-                e2 = e2_row[e]
-                plus1 += c * e1
-                minus1 += c * e1.conjugate()
-                plus2 += c * e2
-                minus2 += c * e2.conjugate()
-            d = depth_index[r]
-            for c in range(3):
-                parity = -1.0 if c == 0 else 1.0
-                a = amp[d, 0, c]
-                da = (amp[d, 2, c] - amp[d, 1, c]) / (2.0 * _STEP * k_end)
-                acc[r, c] += -a * (plus1 - parity * minus1) + da * (plus2 - parity * minus2)
+            _add_tail(t, edge_factor[f, r], edge_factor_2[f, r], amp[depth_index[r]], k_end,
+                      acc[r])
         for r in range(n_rec):
             for c in range(3):
                 out[q, p, r, c] = acc[r, c] / (2.0 * np.pi)

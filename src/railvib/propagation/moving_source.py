@@ -110,6 +110,59 @@ class MovingSourceVelocity(NamedTuple):
     """Their sum."""
 
 
+class _Sampling(NamedTuple):
+    """The FFT grid that every receiver shares, and M̃'s frequency weights on it."""
+
+    time_step: float
+    n_fft: int
+    n_time_out: int
+    n_spectrum: int
+    """Length of the one-sided spectra, N_fft // 2 + 1."""
+    omega_step: float
+    """Δω = 2π / (N_fft Δt) [rad/s]."""
+    omega: np.ndarray
+    """The output frequencies ω_n below the band limit, (n_band,) [rad/s]."""
+    window: np.ndarray
+    """The band-limit taper at ω_n, (n_band,)."""
+    prepend_zero: bool
+    """Whether M̃'s frequency grid gets a zero row at 0 Hz (it starts above)."""
+    f_index: np.ndarray
+    """M̃'s frequency node below each ω_n (with the zero row), (n_band,) int64."""
+    f_weight: np.ndarray
+    """The linear weight of the node above, (n_band,)."""
+
+
+class _LineWeights(NamedTuple):
+    """Bilinear weights of M̃ along the line k = ω_n / v of the quasi-static part: which ω_n
+    fall in the k grid, and their k node and weight and frequency node and weight."""
+
+    inside: np.ndarray
+    k_node: np.ndarray
+    k_weight: np.ndarray
+    f_node: np.ndarray
+    f_weight: np.ndarray
+
+
+class _SumWavenumbers(NamedTuple):
+    """The wavenumbers k_q = q Δω / v of the dynamic sum inside M̃'s k grid, from q_first on:
+    their number and their k node and weight."""
+
+    q_first: int
+    n_q: int
+    k_node: np.ndarray
+    k_weight: np.ndarray
+
+
+class _ReversedForces(NamedTuple):
+    """The force spectra F̂_i(ω'_m) in reversed two-sided order, (n_wheel, N_fft): m at each
+    index (``signed``), from m_high down to m_low."""
+
+    spectrum: np.ndarray
+    signed: np.ndarray
+    m_low: int
+    m_high: int
+
+
 def _vector(name: str, value, size: int, unit: str) -> np.ndarray:
     array = np.asarray(value, dtype=float)
     if array.shape != (size,) or not np.all(np.isfinite(array)):
@@ -127,6 +180,19 @@ def _uniform_wavenumber(wavenumber) -> tuple[float, float, int]:
     return float(k[0]), float(step), k.size
 
 
+def _checked_mobility(mobility_wavenumber, wavenumber, frequency):
+    """M̃ as a complex array, its k grid (k_first, k_step, n_k) and its frequency grid."""
+    k_grid = _uniform_wavenumber(wavenumber)
+    f_grid = check_frequency_grid("frequency", frequency)
+    mobility = np.asarray(mobility_wavenumber, dtype=complex)
+    if mobility.ndim != 4 or mobility.shape[2:] != (k_grid[2], f_grid.size):
+        raise InputError("mobility_wavenumber", mobility.shape,
+                         f"an array of shape (n_receiver, n_component, {k_grid[2]}, {f_grid.size})")
+    if f_grid[-1] <= 0.0:
+        raise InputError("frequency", float(f_grid[-1]), "a grid whose last value is > 0", unit="Hz")
+    return mobility, k_grid, f_grid
+
+
 def _wavenumber_weights(k, k_first: float, k_step: float, n_k: int):
     """Which `k` lie in the uniform grid, and their left node and linear weight there."""
     k_last = k_first + (n_k - 1) * k_step
@@ -136,11 +202,134 @@ def _wavenumber_weights(k, k_first: float, k_step: float, n_k: int):
     return inside, node, np.clip(position - node, 0.0, 1.0)
 
 
-def _to_time(spectrum, dt: float, n_fft: int, n_time_out: int, per_wheel: bool) -> np.ndarray:
-    """Velocity record from the (n_component, n_wheel, n_frequency) spectra of one receiver."""
+def _sampling(n_time: int, dt: float, f_grid, *, min_duration: float, tail_duration: float,
+              taper_fraction: float) -> _Sampling:
+    """The FFT grid of the record (period at least `min_duration` [s]), its band below the
+    band limit, the taper there and M̃'s frequency weights at ω_n."""
+    layout = record_layout(n_time, dt, tail_duration=tail_duration, min_fft_duration=min_duration)
+    n_fft = layout.n_fft
+    f_fft = fft_frequencies(n_fft, dt)
+    f_max = min(float(f_grid[-1]), float(f_fft[-1]))
+    n_band = int(np.count_nonzero(f_fft < f_max))
+    window = band_limit_taper(f_fft[:n_band], f_max, taper_fraction=taper_fraction)
+    # A zero row at 0 Hz when the grid starts above (a mobility vanishes at zero frequency).
+    prepend_zero = f_grid[0] > 0.0
+    if prepend_zero:
+        f_grid = np.concatenate(([0.0], f_grid))
+    f_index, f_weight = _linear_weights(f_grid, f_fft[:n_band])
+    return _Sampling(time_step=dt, n_fft=n_fft, n_time_out=layout.n_time_out,
+                     n_spectrum=f_fft.size, omega_step=2 * np.pi / (n_fft * dt),
+                     omega=2 * np.pi * f_fft[:n_band], window=window, prepend_zero=prepend_zero,
+                     f_index=f_index.astype(np.int64), f_weight=f_weight)
+
+
+def _line_weights(sampling: _Sampling, speed: float, k_grid) -> _LineWeights:
+    """M̃'s weights along k = ω_n / v (quasi-static part), zero outside the k grid."""
+    inside, k_node, k_weight = _wavenumber_weights(sampling.omega / speed, *k_grid)
+    return _LineWeights(inside, k_node, k_weight, sampling.f_index[inside],
+                        sampling.f_weight[inside])
+
+
+def _sum_wavenumbers(sampling: _Sampling, speed: float, k_grid) -> _SumWavenumbers:
+    """M̃'s weights at the k_q = q Δω / v of the dynamic sum that lie in its k grid."""
+    k_first, k_step, n_k = k_grid
+    omega_step = sampling.omega_step
+    q_all = np.arange(np.ceil(k_first * speed / omega_step - 1e-9),
+                      np.floor((k_first + (n_k - 1) * k_step) * speed / omega_step + 1e-9) + 1)
+    _, k_node, k_weight = _wavenumber_weights(q_all * omega_step / speed, *k_grid)
+    q_first = int(q_all[0]) if q_all.size else 0
+    return _SumWavenumbers(q_first, q_all.size, k_node, k_weight)
+
+
+def _reversed_forces(values, sampling: _Sampling) -> _ReversedForces:
+    """The two-sided force spectra on the FFT grid, in reversed order (m_high first)."""
+    n_fft = sampling.n_fft
+    m_low, m_high = -((n_fft - 1) // 2), n_fft // 2
+    signed = m_high - np.arange(n_fft)  # m at each index of the reversed order
+    half = time_to_frequency(values, sampling.time_step, n_fft=n_fft)
+    spectrum = np.where(signed >= 0, half[:, np.abs(signed)], np.conj(half[:, np.abs(signed)]))
+    return _ReversedForces(spectrum, signed, m_low, m_high)
+
+
+def _receiver_table(mobility, prepend_zero: bool) -> np.ndarray:
+    """M̃ of one receiver as (n_component, n_frequency, n_wavenumber), C-contiguous, with the
+    zero row at 0 Hz if `prepend_zero`."""
+    table = np.swapaxes(mobility, 1, 2)
+    if prepend_zero:
+        table = np.concatenate((np.zeros_like(table[:, :1]), table), axis=1)
+    return np.ascontiguousarray(table)
+
+
+def _quasi_static_spectrum(table, line: _LineWeights, load_per_speed, delay, window,
+                           spectrum) -> None:
+    """Fill `spectrum` (n_component, n_wheel, n_spectrum) with (Q_i/v) M̃(x_r, ω/v, ω) B_in W_n
+    per wheel at one receiver, zero where ω/v is outside the k grid; `delay` is B (n_band,
+    n_wheel), `load_per_speed` Q_i/v."""
+    f_node, f_weight, k_node, k_weight = line.f_node, line.f_weight, line.k_node, line.k_weight
+    values = ((1 - f_weight) * ((1 - k_weight) * table[:, f_node, k_node]
+                                + k_weight * table[:, f_node, k_node + 1])
+              + f_weight * ((1 - k_weight) * table[:, f_node + 1, k_node]
+                            + k_weight * table[:, f_node + 1, k_node + 1]))
+    inside = line.inside
+    spectrum[:] = 0.0
+    spectrum[:, :, :window.size][:, :, inside] = (values[:, None, :] * load_per_speed[:, None]
+                                                  * (delay[inside].T * window[inside]))
+
+
+def _dynamic_spectrum(table, wavenumbers: _SumWavenumbers, forces: _ReversedForces, delay_time,
+                      delay, sampling: _Sampling, speed: float, spectrum) -> None:
+    """Fill `spectrum` (n_component, n_wheel, n_spectrum) with the dynamic part at one receiver:
+    the sum of :func:`~railvib.propagation.wavenumber_sum.dynamic_spectra` with M̃ interpolated
+    onto the k_q, one component at a time (which bounds the memory); `delay_time` is
+    d_i / v = (y_r − y_i0) / v [s], `delay` B (n_band, n_wheel)."""
+    n_band = sampling.window.size
+    weighted = np.ascontiguousarray(  # A, reversed
+        forces.spectrum * np.exp(1j * np.outer(delay_time, forces.signed * sampling.omega_step)))
+    scale = sampling.omega_step / (2 * np.pi * speed)
+    band = np.zeros((1, weighted.shape[0], n_band), dtype=complex)
+    spectrum[:] = 0.0
+    k_node, k_weight = wavenumbers.k_node, wavenumbers.k_weight
+    for c in range(table.shape[0]):
+        table_q = ((1 - k_weight) * table[c:c + 1, :, k_node]
+                   + k_weight * table[c:c + 1, :, k_node + 1])
+        dynamic_spectra(table_q, wavenumbers.q_first, sampling.f_index, sampling.f_weight,
+                        sampling.window, scale, forces.m_low, forces.m_high, weighted, delay, band)
+        spectrum[c, :, :n_band] = band[0]
+
+
+def _to_time(spectrum, sampling: _Sampling, per_wheel: bool) -> np.ndarray:
+    """Velocity record from the (n_component, n_wheel, n_spectrum) spectra of one receiver."""
     if not per_wheel:
         spectrum = spectrum.sum(axis=1)
-    return frequency_to_time(spectrum, dt, n_fft)[..., :n_time_out]
+    record = frequency_to_time(spectrum, sampling.time_step, sampling.n_fft)
+    return record[..., :sampling.n_time_out]
+
+
+def _records(values, mobility, k_grid, sampling: _Sampling, *, speed: float, distance, load,
+             per_wheel: bool):
+    """The quasi-static and dynamic velocity records at every receiver, one receiver at a time
+    (which bounds the memory); `distance` is d_i = y_r − y_i0, (n_receiver, n_wheel) [m]."""
+    v = speed
+    line = _line_weights(sampling, v, k_grid)
+    wavenumbers = _sum_wavenumbers(sampling, v, k_grid)
+    forces = _reversed_forces(values, sampling)
+    has_dynamic = bool(np.any(values != 0.0)) and wavenumbers.n_q > 0
+    n_receiver, n_component = mobility.shape[:2]
+    n_wheel = values.shape[0]
+    shape = (n_receiver, n_component, n_wheel, sampling.n_time_out) if per_wheel else \
+        (n_receiver, n_component, sampling.n_time_out)
+    quasi_static, dynamic = np.zeros(shape), np.zeros(shape)
+    spectrum = np.zeros((n_component, n_wheel, sampling.n_spectrum), dtype=complex)
+    for r in range(n_receiver):
+        delay = np.exp(-1j * np.outer(sampling.omega, distance[r] / v))  # B, (n_band, n_wheel)
+        table = _receiver_table(mobility[r], sampling.prepend_zero)
+        _quasi_static_spectrum(table, line, load / v, delay, sampling.window, spectrum)
+        quasi_static[r] = _to_time(spectrum, sampling, per_wheel)
+        if has_dynamic:
+            _dynamic_spectrum(table, wavenumbers, forces, distance[r] / v, delay, sampling, v,
+                              spectrum)
+            dynamic[r] = _to_time(spectrum, sampling, per_wheel)
+    return quasi_static, dynamic
 
 
 def receiver_velocity_moving(forces, time_step: float, mobility_wavenumber, wavenumber,
@@ -190,85 +379,16 @@ def receiver_velocity_moving(forces, time_step: float, mobility_wavenumber, wave
     v = check_positive("speed", speed, "m/s")
     values = check_forces(forces)
     n_wheel, n_time = values.shape
-    k_first, k_step, n_k = _uniform_wavenumber(wavenumber)
-    f_grid = check_frequency_grid("frequency", frequency)
-    mobility = np.asarray(mobility_wavenumber, dtype=complex)
-    if mobility.ndim != 4 or mobility.shape[2:] != (n_k, f_grid.size):
-        raise InputError("mobility_wavenumber", mobility.shape,
-                         f"an array of shape (n_receiver, n_component, {n_k}, {f_grid.size})")
-    if f_grid[-1] <= 0.0:
-        raise InputError("frequency", float(f_grid[-1]), "a grid whose last value is > 0", unit="Hz")
-    n_receiver, n_component = mobility.shape[:2]
+    mobility, k_grid, f_grid = _checked_mobility(mobility_wavenumber, wavenumber, frequency)
     y_wheel = _vector("wheel_position", wheel_position, n_wheel, "m")
-    y_receiver = _vector("receiver_position", receiver_position, n_receiver, "m")
+    y_receiver = _vector("receiver_position", receiver_position, mobility.shape[0], "m")
     load = np.zeros(n_wheel) if static_load is None else _vector("static_load", static_load,
                                                                  n_wheel, "N")
-    length = (2 * np.pi / k_step if period_length is None
+    length = (2 * np.pi / k_grid[1] if period_length is None
               else check_positive("period_length", period_length, "m"))
-
-    layout = record_layout(n_time, dt, tail_duration=tail_duration, min_fft_duration=length / v)
-    n_fft = layout.n_fft
-    omega_step = 2 * np.pi / (n_fft * dt)
-    f_fft = fft_frequencies(n_fft, dt)
-    f_max = min(float(f_grid[-1]), float(f_fft[-1]))
-    n_band = int(np.count_nonzero(f_fft < f_max))
-    window = band_limit_taper(f_fft[:n_band], f_max, taper_fraction=taper_fraction)
-    omega = 2 * np.pi * f_fft[:n_band]
-
-    # A zero row at 0 Hz when the grid starts above (a mobility vanishes at zero frequency).
-    prepend_zero = f_grid[0] > 0.0
-    if prepend_zero:
-        f_grid = np.concatenate(([0.0], f_grid))
-    f_index, f_weight = _linear_weights(f_grid, f_fft[:n_band])
-    f_index = f_index.astype(np.int64)
-    k_grid = (k_first, k_step, n_k)
-    # Quasi-static: M̃ along k = ω/v, zero outside the k grid.
-    inside, j_line, t_line = _wavenumber_weights(omega / v, *k_grid)
-    l_line, w_line = f_index[inside], f_weight[inside]
-    # Dynamic: M̃ at k_q = q Δω / v, and the force spectra in reversed two-sided order.
-    q_all = np.arange(np.ceil(k_first * v / omega_step - 1e-9),
-                      np.floor((k_first + (n_k - 1) * k_step) * v / omega_step + 1e-9) + 1)
-    _, j_q, t_q = _wavenumber_weights(q_all * omega_step / v, *k_grid)
-    q_first = int(q_all[0]) if q_all.size else 0
-    m_low, m_high = -((n_fft - 1) // 2), n_fft // 2
-    signed = m_high - np.arange(n_fft)  # m at each index of the reversed order
-    half = time_to_frequency(values, dt, n_fft=n_fft)
-    reversed_spectrum = np.where(signed >= 0, half[:, np.abs(signed)],
-                                 np.conj(half[:, np.abs(signed)]))
-    has_dynamic = bool(np.any(values != 0.0)) and q_all.size > 0
-    scale = omega_step / (2 * np.pi * v)
-
-    shape = (n_receiver, n_component, n_wheel, layout.n_time_out) if per_wheel else \
-        (n_receiver, n_component, layout.n_time_out)
-    quasi_static, dynamic = np.zeros(shape), np.zeros(shape)
-    spectrum = np.zeros((n_component, n_wheel, f_fft.size), dtype=complex)
-    for r in range(n_receiver):  # one receiver at a time bounds the memory
-        distance = y_receiver[r] - y_wheel  # (n_wheel,)
-        delay = np.exp(-1j * np.outer(omega, distance / v))  # B, (n_band, n_wheel)
-        table = np.swapaxes(mobility[r], 1, 2)  # (n_component, n_f, n_k)
-        if prepend_zero:
-            table = np.concatenate((np.zeros_like(table[:, :1]), table), axis=1)
-        table = np.ascontiguousarray(table)
-
-        line = ((1 - w_line) * ((1 - t_line) * table[:, l_line, j_line]
-                                + t_line * table[:, l_line, j_line + 1])
-                + w_line * ((1 - t_line) * table[:, l_line + 1, j_line]
-                            + t_line * table[:, l_line + 1, j_line + 1]))
-        spectrum[:] = 0.0
-        spectrum[:, :, :n_band][:, :, inside] = (line[:, None, :] * (load / v)[:, None]
-                                                 * (delay[inside].T * window[inside]))
-        quasi_static[r] = _to_time(spectrum, dt, n_fft, layout.n_time_out, per_wheel)
-        if not has_dynamic:
-            continue
-
-        weighted = np.ascontiguousarray(  # A, reversed
-            reversed_spectrum * np.exp(1j * np.outer(distance / v, signed * omega_step)))
-        band = np.zeros((1, n_wheel, n_band), dtype=complex)
-        spectrum[:] = 0.0
-        for c in range(n_component):  # one component at a time bounds the memory
-            table_q = (1 - t_q) * table[c:c + 1, :, j_q] + t_q * table[c:c + 1, :, j_q + 1]
-            dynamic_spectra(table_q, q_first, f_index, f_weight, window, scale, m_low, m_high,
-                            weighted, delay, band)
-            spectrum[c, :, :n_band] = band[0]
-        dynamic[r] = _to_time(spectrum, dt, n_fft, layout.n_time_out, per_wheel)
+    sampling = _sampling(n_time, dt, f_grid, min_duration=length / v,
+                         tail_duration=tail_duration, taper_fraction=taper_fraction)
+    quasi_static, dynamic = _records(values, mobility, k_grid, sampling, speed=v,
+                                     distance=y_receiver[:, None] - y_wheel[None, :], load=load,
+                                     per_wheel=per_wheel)
     return MovingSourceVelocity(quasi_static, dynamic, quasi_static + dynamic)

@@ -277,16 +277,18 @@ def _quasi_static_spectrum(table, line: _LineWeights, load_per_speed, delay, win
 
 
 def _dynamic_spectrum(table, wavenumbers: _SumWavenumbers, forces: _ReversedForces, delay_time,
-                      delay, sampling: _Sampling, speed: float, spectrum) -> None:
+                      delay, sampling: _Sampling, speed: float, *, weighted, band,
+                      spectrum) -> None:
     """Fill `spectrum` (n_component, n_wheel, n_spectrum) with the dynamic part at one receiver:
     the sum of :func:`~railvib.propagation.wavenumber_sum.dynamic_spectra` with M̃ interpolated
     onto the k_q, one component at a time (which bounds the memory); `delay_time` is
-    d_i / v = (y_r − y_i0) / v [s], `delay` B (n_band, n_wheel)."""
+    d_i / v = (y_r − y_i0) / v [s], `delay` B (n_band, n_wheel). `weighted` (n_wheel, N_fft)
+    and `band` (1, n_wheel, n_band), complex and C-contiguous, are work arrays that the caller
+    allocates once for all receivers (fresh ones per receiver cost page faults)."""
     n_band = sampling.window.size
-    weighted = np.ascontiguousarray(  # A, reversed
+    weighted[:] = (  # A, reversed
         forces.spectrum * np.exp(1j * np.outer(delay_time, forces.signed * sampling.omega_step)))
     scale = sampling.omega_step / (2 * np.pi * speed)
-    band = np.zeros((1, weighted.shape[0], n_band), dtype=complex)
     spectrum[:] = 0.0
     k_node, k_weight = wavenumbers.k_node, wavenumbers.k_weight
     for c in range(table.shape[0]):
@@ -320,6 +322,8 @@ def _records(values, mobility, k_grid, sampling: _Sampling, *, speed: float, dis
         (n_receiver, n_component, sampling.n_time_out)
     quasi_static, dynamic = np.zeros(shape), np.zeros(shape)
     spectrum = np.zeros((n_component, n_wheel, sampling.n_spectrum), dtype=complex)
+    weighted = np.empty((n_wheel, sampling.n_fft), dtype=complex)
+    band = np.empty((1, n_wheel, sampling.window.size), dtype=complex)
     for r in range(n_receiver):
         delay = np.exp(-1j * np.outer(sampling.omega, distance[r] / v))  # B, (n_band, n_wheel)
         table = _receiver_table(mobility[r], sampling.prepend_zero)
@@ -327,7 +331,7 @@ def _records(values, mobility, k_grid, sampling: _Sampling, *, speed: float, dis
         quasi_static[r] = _to_time(spectrum, sampling, per_wheel)
         if has_dynamic:
             _dynamic_spectrum(table, wavenumbers, forces, distance[r] / v, delay, sampling, v,
-                              spectrum)
+                              weighted=weighted, band=band, spectrum=spectrum)
             dynamic[r] = _to_time(spectrum, sampling, per_wheel)
     return quasi_static, dynamic
 

@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from railvib._linalg import skyline
 from railvib.contact import StepUp
 from railvib.dynamics import compliance, simulate
-from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
+from railvib.track import Foundation, OneRailTrack, assemble_track
 from railvib.vehicle import preset
 
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from railvib.track import skyline
+from railvib._linalg import skyline
 
 WINDOW_TOLERANCE = 1e-18
 """Entries of a row of A^{-1} below this fraction of the row's largest are dropped (module

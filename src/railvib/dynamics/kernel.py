@@ -16,9 +16,10 @@ freedom (computed once); the same rows add the response to the converged forces.
 fall off within a few metres of their dof, so they are kept in windows of consecutive dofs
 (:mod:`railvib.dynamics.compliance`: the entries dropped are below 1e-18 of each row's peak,
 the results are those of the full rows to round-off). Each step costs one product
-:math:`M x + C y` over the true nonzeros of both matrices (:mod:`railvib.track.symmetric`),
-one solve of the twisted factor of A (:mod:`railvib.track.twisted`: the left and right halves
-of the track substituted side by side, the columns of a rail node in pairs), and
+:math:`M x + C y` over the true nonzeros of both matrices
+(:mod:`railvib._linalg.symmetric`), one solve of the twisted factor of A
+(:mod:`railvib._linalg.twisted`: the left and right halves of the track substituted side by
+side, the columns of a rail node in pairs), and
 ``4 n_wheel`` window updates; nothing is allocated inside the loop, and the history vectors of
 the next step are formed in the same pass as the Newmark update.
 
@@ -64,10 +65,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, types, uint64
 
+from railvib._linalg.symmetric import multiply_pair
+from railvib._linalg.twisted import solve_twisted
 from railvib.contact.hertz import hertz_force_and_slope
 from railvib.track.beam import shape_functions
-from railvib.track.symmetric import multiply_pair
-from railvib.track.twisted import solve_twisted
 
 BETA, GAMMA = 0.25, 0.5
 """Newmark parameters of the average acceleration rule."""

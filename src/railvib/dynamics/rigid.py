@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from railvib._linalg.symmetric import upper_pair
+from railvib._linalg.twisted import twisted_factor
 from railvib.dynamics import kernel
 from railvib.track.assembly import assemble_track
 from railvib.track.support import Foundation, OneRailTrack
-from railvib.track.symmetric import upper_pair
-from railvib.track.twisted import twisted_factor
 
 
 def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed, time_step,

@@ -15,17 +15,17 @@ import warnings
 import numpy as np
 import xarray as xr
 
+from railvib._linalg import skyline
+from railvib._linalg.symmetric import upper_pair
+from railvib._linalg.twisted import twisted_factor
 from railvib.contact.hertz import hertz_constant as hertz_from_radii
 from railvib.contact.trajectory import irregularities
 from railvib.dynamics import compliance, kernel
 from railvib.dynamics.static import static_equilibrium
 from railvib.dynamics.timestep import _as_list, maximum_time_step
 from railvib.errors import InputError
-from railvib.track import skyline
 from railvib.track.assembly import assemble_track, elements_per_bay
 from railvib.track.support import Foundation, OneRailTrack, lysmer_foundation
-from railvib.track.symmetric import upper_pair
-from railvib.track.twisted import twisted_factor
 
 RUN_IN = 1.5
 """Distance [m] the front wheel travels before the first defect, and the rear wheel after it."""

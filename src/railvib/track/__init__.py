@@ -5,11 +5,11 @@ Modules, in the order of the method:
 
 ``support``    one rail's share of the track fields (the halving), :class:`Foundation`
 ``beam``       Euler-Bernoulli rail elements and Hermite shape functions
-``skyline``    compiled envelope Cholesky factor, solve and product
-``symmetric``  compiled product of two symmetric sparse matrices (time loop)
-``twisted``    the track matrix factored from both ends, solved side by side (time loop)
 ``assembly``   :func:`assemble_track`: the banded (skyline) M, C, K of the one-rail track
 ``fitting``    the foundation fitted to a rail receptance (the 2.5D one of the same site)
+
+The sparse linear algebra the time loop runs on these matrices (skyline factor, twisted solve,
+products) is in :mod:`railvib._linalg`.
 """
 
 from railvib.track.assembly import TrackModel, assemble_track, elements_per_bay

@@ -13,7 +13,8 @@ support (a crossing, a transition).
 
 Degrees of freedom, node by node along the track: (w, θ) of the rail node, then, at a sleeper
 node, the sleeper and the foundation mass. The matrices are stored as skylines
-(:mod:`.skyline`), whose envelope reaches one bay back only at the foundation masses.
+(:mod:`railvib._linalg.skyline`), whose envelope reaches one bay back only at the foundation
+masses.
 
 Notation
 --------
@@ -36,7 +37,7 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
-from railvib.track import skyline
+from railvib._linalg import skyline
 from railvib.track.beam import element_mass, element_stiffness, shape_functions
 from railvib.track.support import Foundation, OneRailTrack
 

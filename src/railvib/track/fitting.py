@@ -24,7 +24,7 @@ the foundation has no coupling and m_f, k_f, d_f are fitted again without it. On
 Brussels site the fit drives k_c towards its bound (a few hundred N/m against k_f ~ 1e8 N/m, a
 different value from run to run) and ε is the same without it to 1e-7. Without the coupling
 the track matrix has half its bandwidth, and the time loop runs on the band solve
-(:mod:`railvib.track.band`), about 20 % faster.
+(:mod:`railvib._linalg.band`), about 20 % faster.
 
 Notation
 --------

@@ -53,7 +53,7 @@ import numpy as np
 import scipy.sparse
 from numba import njit, uint64
 
-from railvib.track import band, skyline
+from railvib._linalg import band, skyline
 
 
 @dataclasses.dataclass(frozen=True)

@@ -7,9 +7,10 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse
 
-from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
-from railvib.track.symmetric import multiply_pair, upper_pair
-from railvib.track.twisted import solve_twisted, twisted_factor
+from railvib._linalg import skyline
+from railvib._linalg.symmetric import multiply_pair, upper_pair
+from railvib._linalg.twisted import solve_twisted, twisted_factor
+from railvib.track import Foundation, OneRailTrack, assemble_track
 
 
 def track_model(n_e=4):
@@ -69,7 +70,7 @@ def test_twisted_solve_matches_dense_with_and_without_foundation_coupling():
         twisted = twisted_factor(A)
         n, m, s = model.n_dof, twisted.n_left, twisted.n_separator
         # the foundation coupling reaches 10 dofs back: skyline loops; without it the
-        # half-bandwidth is 5 and the dense rows of track.band serve
+        # half-bandwidth is 5 and the dense rows of _linalg.band serve
         assert twisted.banded == (coupling == 0.0)
         if n_sleeper > 2:
             # a short separator near the middle: two chains of similar length

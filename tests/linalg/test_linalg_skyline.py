@@ -1,11 +1,12 @@
 """The skyline factor and solve against dense linear algebra on the track matrix (the product
-of the time loop is tested in test_track_symmetric.py)."""
+of the time loop is tested in test_linalg_symmetric.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
+from railvib._linalg import skyline
+from railvib.track import Foundation, OneRailTrack, assemble_track
 
 
 def test_skyline_solve_matches_dense():

@@ -26,7 +26,9 @@ B       backward        B[j, d-1] = Ũ[j, j+d], shape (n_part, 5)               
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, uint64
+from numba import uint64
+
+from railvib._jit import jitted
 
 __all__ = ["BAND", "backward_pair", "band_rows", "forward_pair"]
 
@@ -51,7 +53,7 @@ def band_rows(unit, top, start) -> tuple[np.ndarray, np.ndarray] | None:
     return forward, backward
 
 
-@njit(cache=True)
+@jitted
 def forward_pair(left, right, b, x):
     """Ũ^T z = b on both parts: the left part's dofs 0..m-1 upwards and the right part's dofs
     n-1, n-2, ... (its own order); writes z into `x` (shape (n,)), reads `b`."""
@@ -74,7 +76,7 @@ def forward_pair(left, right, b, x):
             c5, c4, c3, c2, c1 = c4, c3, c2, c1, v
 
 
-@njit(cache=True)
+@jitted
 def backward_pair(left, right, x):
     """Ũ x = w on both parts, in place in `x` (shape (n,)), from the separator outwards."""
     m = uint64(left.shape[0])

@@ -31,7 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse
-from numba import njit
+
+from railvib._jit import jitted
 
 
 def envelope(matrices) -> tuple[np.ndarray, np.ndarray]:
@@ -61,7 +62,7 @@ def pack(matrix, top: np.ndarray, start: np.ndarray) -> np.ndarray:
     return values
 
 
-@njit(cache=True)
+@jitted
 def factor(values, top, start):
     """Upper Cholesky factor U (A = U^T U) of the positive definite skyline matrix `values`,
     with each diagonal entry stored as its reciprocal 1/U_jj (the solves multiply, not divide).
@@ -85,7 +86,7 @@ def factor(values, top, start):
     return u
 
 
-@njit(cache=True)
+@jitted
 def forward_substitution(u, top, start, b, x):
     """Write y = U^{-T} b into `x` for the factor `u` of :func:`factor` (shapes (n,))."""
     for j in range(top.size):
@@ -97,7 +98,7 @@ def forward_substitution(u, top, start, b, x):
         x[j] = s * u[base + j]
 
 
-@njit(cache=True)
+@jitted
 def solve(u, top, start, b, x):
     """Write the solution of U^T U x = b into `x` (shape (n,)), `u` from :func:`factor`; `b`
     is left unchanged."""

@@ -25,7 +25,9 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse
-from numba import njit, uint64
+from numba import uint64
+
+from railvib._jit import jitted
 
 
 def upper_pair(a, b):
@@ -47,7 +49,7 @@ def upper_pair(a, b):
             np.ascontiguousarray(b.diagonal(), dtype=float))
 
 
-@njit(cache=True)
+@jitted
 def multiply_pair(column_start, row_index, a_upper, b_upper, a_diagonal, b_diagonal, x, z, y):
     """Write y = A x + B z (shapes (n,)) for the symmetric A, B from :func:`upper_pair`.
 

@@ -51,8 +51,9 @@ import dataclasses
 
 import numpy as np
 import scipy.sparse
-from numba import njit, uint64
+from numba import uint64
 
+from railvib._jit import jitted
 from railvib._linalg import band, skyline
 
 
@@ -175,7 +176,7 @@ def twisted_factor(matrix) -> TwistedFactor:
                          scale=scale, band=(*rows[0], *rows[1]))
 
 
-@njit(cache=True)
+@jitted
 def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
                   border_left, left_row, border_right, right_row, separator, scale,
                   band_left, band_left_back, band_right, band_right_back, b, x):

@@ -35,8 +35,8 @@ import math
 import numpy as np
 import scipy.optimize
 import scipy.special
-from numba import njit
 
+from railvib._jit import jitted
 from railvib.errors import InputError
 
 
@@ -100,7 +100,7 @@ def contact_force(compression, *, hertz_constant: float):
     return hertz_constant * np.where(delta > 0, np.abs(delta), 0.0) ** 1.5
 
 
-@njit(cache=True)
+@jitted
 def hertz_force_and_slope(compression, hertz_constant):
     """Force [N] and its derivative dF/dδ [N/m] at `compression` [m] (0 and 0 without
     contact)."""

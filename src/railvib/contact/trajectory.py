@@ -30,14 +30,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from railvib._jit import jitted
 
 GRID_SPACING = 2.5e-4
 """Spacing [m] of the irregularity grid: the circle of a 0.3 m wheel is interpolated to 3e-8 m
 (Δ²/(8R)) and a step edge is placed to within 0.25 mm (0.03 ms at 30 km/h)."""
 
 
-@njit(cache=True)
+@jitted
 def envelope(height, spacing, radius, half_window):
     """c(y) on the grid (module formula) for `height` (n,) [m], `spacing` [m], `radius` [m],
     searching `half_window` grid points on each side."""

@@ -63,8 +63,9 @@ H'     slope            dF/dδ of the Hertz law                                N
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, types, uint64
+from numba import types, uint64
 
+from railvib._jit import jitted
 from railvib._linalg.symmetric import multiply_pair
 from railvib._linalg.twisted import solve_twisted
 from railvib.contact.hertz import hertz_force_and_slope
@@ -80,7 +81,7 @@ WHEEL_CONTACT = types.FunctionType(types.void(_A1, _A1, _A1, _A1, _A1, _A2))
 arguments without losing numba's disk cache."""
 
 
-@njit(cache=True)
+@jitted
 def _solve_small(S, b, n):
     """Solve S x = b (n x n) in place by Gaussian elimination with partial pivoting; b -> x."""
     for k in range(n):
@@ -104,7 +105,7 @@ def _solve_small(S, b, n):
         b[k] = s / S[k, k]
 
 
-@njit(cache=True)
+@jitted
 def _locate(y, y0, h, n_element):
     s = (y - y0) / h
     e = int(np.floor(s))
@@ -131,7 +132,7 @@ SIGNATURE = types.int64(
 functions, numba caches the compiled loop on disk like any other."""
 
 
-@njit(SIGNATURE, cache=True)
+@jitted(SIGNATURE)
 def integrate(mass_and_force, wheel_contact, params, laws,
               q, qdot, qddot, effective_inverse, force_jacobian, reference,
               lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, n_left, n_separator,

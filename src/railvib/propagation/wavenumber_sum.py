@@ -31,13 +31,14 @@ B      delay_phase     B_in, (n_out, n_wheel)                                   
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
+
+from railvib._jit import jitted
 
 __all__ = ["dynamic_spectra"]
 
 
-@nb.njit(cache=True, fastmath=True)
+@jitted(fastmath=True)
 def dynamic_spectra(table, q_first, f_index, f_weight, window, scale, m_low, m_high,
                     reversed_force, delay_phase, out):
     """Fill `out` (n_component, n_wheel, n_out), complex: the dynamic velocity spectra of one

@@ -32,6 +32,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from railvib._jit import jitted
 from railvib.soil.stiffness import (
     _halfspace,
     _inv,
@@ -53,7 +54,7 @@ _CHUNK = 256
 _OPAQUE = 30.0
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _opaque(k, omega2, thickness, p_slowness2, s_slowness2):
     """Whether a layer is opaque (see _OPAQUE) at this (k, ω)."""
     k2 = k * k
@@ -62,7 +63,7 @@ def _opaque(k, omega2, thickness, p_slowness2, s_slowness2):
     return min(nu_p.real, nu_s.real) * thickness > _OPAQUE
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _last_node(k, omega2, thickness, p_slowness2, s_slowness2, first):
     """Node that ends the system: the top of the first opaque layer at or below node `first`
     (it is given the halfspace of that layer's material), else the top of the halfspace."""
@@ -73,7 +74,7 @@ def _last_node(k, omega2, thickness, p_slowness2, s_slowness2, first):
     return n_layer
 
 
-@nb.njit(cache=True, fastmath=True)
+@jitted(fastmath=True)
 def _solve_point(k, omega2, thickness, mu, p_slowness2, s_slowness2, i_source, i_receiver,
                  work_inv, work_rhs, work_upper, work_sh):
     """Flexibility at node `i_receiver` for unit loads at node `i_source`: block-tridiagonal
@@ -150,7 +151,7 @@ def _solve_point(k, omega2, thickness, mu, p_slowness2, s_slowness2, i_source, i
     return u[0], u[1], u[2], u[3], u_sh
 
 
-@nb.njit(cache=True, fastmath=True)
+@jitted(fastmath=True)
 def _solve_surface(k, omega2, thickness, mu, p_slowness2, s_slowness2):
     """Surface flexibility for a surface load: the impedance recursion from the halfspace (or
     the first opaque layer) up, Z_i = K11 − K12 (K22 + Z_{i+1})^{-1} K21, with symmetric 2x2
@@ -190,7 +191,7 @@ def _solve_surface(k, omega2, thickness, mu, p_slowness2, s_slowness2):
     return z2 * r, f1, f1, z0 * r, _reciprocal(z_sh)
 
 
-@nb.njit(cache=True, fastmath=True, parallel=True)
+@jitted(fastmath=True, parallel=True)
 def green_points(wavenumber, omega2, thickness, mu, p_slowness2, s_slowness2, i_source,
                  i_receiver, out):
     """Cylindrical Green's functions at many (k, ω) points, in parallel.
@@ -227,7 +228,7 @@ def green_points(wavenumber, omega2, thickness, mu, p_slowness2, s_slowness2, i_
             out[j, 4] = fyy
 
 
-@nb.njit(cache=True, fastmath=True, parallel=True)
+@jitted(fastmath=True, parallel=True)
 def psv_determinant(wavenumber, omega2, thickness, mu, p_slowness2, s_slowness2, out):
     """Determinant of the assembled P-SV stiffness (all nodes) at many (k, ω) points.
 

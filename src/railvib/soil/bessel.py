@@ -19,6 +19,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from railvib._jit import jitted
+
 __all__ = ["bessel_j01", "bessel_j01_real", "hankel_sums"]
 
 _SERIES_RADIUS = 12.0
@@ -28,7 +30,7 @@ _E_M_3QUARTER = np.exp(-0.75j * np.pi)
 _E_P_3QUARTER = np.exp(0.75j * np.pi)
 
 
-@nb.njit(cache=True, fastmath=True)
+@jitted(fastmath=True)
 def bessel_j01(z):
     """(J0(z), J1(z)) for complex z with Re z >= 0."""
     if abs(z) < _SERIES_RADIUS:
@@ -79,7 +81,7 @@ def bessel_j01(z):
             root * (p1 * 0.5 * (w1 + w1_inv) - q1 * (-0.5j) * (w1 - w1_inv)))
 
 
-@nb.njit(cache=True, fastmath=True)
+@jitted(fastmath=True)
 def bessel_j01_real(x):
     """(J0(x), J1(x)) for real x >= 0: the same series and expansion in real arithmetic."""
     if x < _SERIES_RADIUS:
@@ -126,7 +128,7 @@ def bessel_j01_real(x):
     return (root * h * (p0 * (c + s) - q0 * (s - c)), root * h * (p1 * (s - c) + q1 * (c + s)))
 
 
-@nb.njit(cache=True, parallel=True, fastmath=True)
+@jitted(fastmath=True, parallel=True)
 def hankel_sums(wavenumber, weight0, weight1, order0, segment_start, distance, out):
     """out[j, f] = Σ_i w0_i J_{order0}(k_i r_j) + w1_i J_2(k_i r_j) over the points i of
     frequency f (points of one frequency are contiguous, from segment_start[f] to

@@ -54,15 +54,16 @@ a_s     s_slowness2     1 / C_s*², squared complex S slowness                s�
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
+
+from railvib._jit import jitted
 
 __all__ = ["halfspace_stiffness_psv", "halfspace_stiffness_sh", "layer_stiffness_psv"]
 
 _SERIES_LIMIT = 0.1
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _vertical_wavenumber(k2, omega2_slowness2):
     """sqrt(k² − ω²a) on the branch Re ≥ 0 (and Im ≥ 0 on the cut: outgoing waves).
 
@@ -88,7 +89,7 @@ def _vertical_wavenumber(k2, omega2_slowness2):
     return nu
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _exp_minus(x):
     """e^{−x} for Re x ≥ 0, set to exactly 0 below e^{−700} (no subnormal arithmetic)."""
     a = x.real
@@ -98,7 +99,7 @@ def _exp_minus(x):
     return complex(m * np.cos(x.imag), -m * np.sin(x.imag))
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _reciprocal(x):
     """1/x as conj(x)/|x|² where 1e-150 < |Re x| + |Im x| < 1e150 (no branches of the general
     complex division; beyond, the library division), an exact zero (an exact pole of the
@@ -114,13 +115,13 @@ def _reciprocal(x):
     return 1.0 / x
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _small(x):
     """|Re x| + |Im x| < the series limit (a cheap norm for the thresholds)."""
     return abs(x.real) + abs(x.imag) < _SERIES_LIMIT
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _one_minus_exp_ratio_series(x):
     """(1 − e^{−x}) / x = Σ_{m=0}^{11} (−x)^m / (m+1)! for |x| < 0.1 (truncation < 1e-22),
     by Horner's rule with real coefficients (no complex divisions)."""
@@ -139,7 +140,7 @@ def _one_minus_exp_ratio_series(x):
     return t * y + 1.0
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _one_minus_exp_ratio_from(x, exp_minus_x):
     """(1 − e^{−x}) / x given e^{−x} (series for small |x|)."""
     if _small(x):
@@ -147,7 +148,7 @@ def _one_minus_exp_ratio_from(x, exp_minus_x):
     return (1.0 - exp_minus_x) * _reciprocal(x)
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _psv_basis(k, omega2, p_slowness2, s_slowness2, mu):
     """Common terms of the P-SV basis: ν_p, ν_s, ν_s − ν_p and the first values of the
     regularised S solution (displacement D2 and traction T2 at its origin)."""
@@ -169,7 +170,7 @@ def _psv_basis(k, omega2, p_slowness2, s_slowness2, mu):
     return nu_p, nu_s, delta, d2x, d2z, t2x, t2z, tau1, tau2
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _t_times_inverse_d(t11, t12, t21, t22, d11, d12, d21, d22):
     """T D^{-1} for 2x2 matrices whose product is symmetric (a stiffness), symmetrised: the
     off-diagonal entries are both set to their mean. Row-major 4-tuple."""
@@ -178,24 +179,24 @@ def _t_times_inverse_d(t11, t12, t21, t22, d11, d12, d21, d22):
     return ((t11 * d22 - t12 * d21) * r, off, off, (t22 * d11 - t21 * d12) * r)
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _mul(a, b):
     return (a[0] * b[0] + a[1] * b[2], a[0] * b[1] + a[1] * b[3],
             a[2] * b[0] + a[3] * b[2], a[2] * b[1] + a[3] * b[3])
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _inv(a):
     r = _reciprocal(a[0] * a[3] - a[1] * a[2])
     return (a[3] * r, -a[1] * r, -a[2] * r, a[0] * r)
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _sub(a, b):
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3])
 
 
-@nb.njit(cache=True, fastmath=True)
+@jitted(fastmath=True)
 def layer_stiffness_psv(k, omega2, thickness, mu, p_slowness2, s_slowness2):
     """Sum and difference of the symmetric and antisymmetric stiffnesses of one layer.
 
@@ -261,7 +262,7 @@ def layer_stiffness_psv(k, omega2, thickness, mu, p_slowness2, s_slowness2):
     return total, diff, sh_total, sh_diff
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
+@jitted(fastmath=True, inline=True)
 def _halfspace(k, omega2, mu, p_slowness2, s_slowness2):
     """P-SV (row-major 4-tuple, symmetric) and SH stiffness of a halfspace at its top."""
     nu_p, nu_s, _, d2x, d2z, t2x, t2z, tau1, tau2 = _psv_basis(
@@ -269,13 +270,13 @@ def _halfspace(k, omega2, mu, p_slowness2, s_slowness2):
     return _t_times_inverse_d(-tau1, -t2x, -tau2, -t2z, k, d2x, nu_p, d2z), mu * nu_s
 
 
-@nb.njit(cache=True, fastmath=True)
+@jitted(fastmath=True)
 def halfspace_stiffness_psv(k, omega2, mu, p_slowness2, s_slowness2):
     """2x2 P-SV stiffness of a halfspace at its top (row-major 4-tuple)."""
     return _halfspace(k, omega2, mu, p_slowness2, s_slowness2)[0]
 
 
-@nb.njit(cache=True, fastmath=True)
+@jitted(fastmath=True)
 def halfspace_stiffness_sh(k, omega2, mu, s_slowness2):
     """SH stiffness of a halfspace at its top."""
     return mu * _vertical_wavenumber(k * k, omega2 * s_slowness2)

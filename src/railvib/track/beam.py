@@ -24,7 +24,8 @@ h      length                 element length                      m
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from railvib._jit import jitted
 
 
 def element_stiffness(*, bending_stiffness: float, length: float) -> np.ndarray:
@@ -45,7 +46,7 @@ def element_mass(*, mass_per_length: float, length: float) -> np.ndarray:
                                      [-13 * h, -3 * h * h, -22 * h, 4 * h * h]])
 
 
-@njit(cache=True)
+@jitted
 def shape_functions(xi, length, out):
     """Write the Hermite shape functions (4,) at local coordinate `xi` of an element of
     `length` [m] into `out`."""

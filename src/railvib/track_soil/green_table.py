@@ -32,10 +32,10 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import numba as nb
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from railvib._jit import jitted
 from railvib.soil.green import green_wavenumber
 from railvib.soil.layers import SoilProfile
 
@@ -124,7 +124,7 @@ def green_table(soil: SoilProfile, frequency, *, kappa_max: float,
     return GreenTable(coefficients, end, k0, kappa, step, n_uniform)
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def table_interval(kappa_nodes, step, n_uniform, kappa):
     """Index of the table interval holding κ (-1 beyond the last node)."""
     n_interval = kappa_nodes.shape[0] - 1
@@ -145,7 +145,7 @@ def table_interval(kappa_nodes, step, n_uniform, kappa):
     return i
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def spline_value(coefficients, end_value, kappa_nodes, i_table, i_freq, i, kappa):
     """H(κ) of table `i_table` at frequency `i_freq` in interval i (constant beyond: i = -1)."""
     if i < 0:
@@ -155,14 +155,14 @@ def spline_value(coefficients, end_value, kappa_nodes, i_table, i_freq, i, kappa
     return ((c[0] * dx + c[1]) * dx + c[2]) * dx + c[3]
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def table_value(coefficients, end_value, kappa_nodes, step, n_uniform, i_table, i_freq, kappa):
     """H(κ) of table `i_table` at frequency `i_freq` (cubic spline, constant beyond)."""
     i = table_interval(kappa_nodes, step, n_uniform, kappa)
     return spline_value(coefficients, end_value, kappa_nodes, i_table, i_freq, i, kappa)
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def row_intervals(kappa_nodes, step, n_uniform, kappa, index):
     """Table intervals of a row of κ into `index` (-1 beyond the last node), as
     :func:`table_interval` gives them; on the geometric part the interval is found by walking
@@ -187,7 +187,7 @@ def row_intervals(kappa_nodes, step, n_uniform, kappa, index):
             index[n] = i
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def spline_row(coefficients, end_value, kappa_nodes, i_table, i_freq, index, kappa, scale,
                out_re, out_im):
     """H(κ_n) scale_n of table `i_table` at frequency `i_freq` for a row of κ in the intervals

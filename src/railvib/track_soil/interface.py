@@ -53,6 +53,7 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
+from railvib._jit import jitted
 from railvib.track_soil.green_table import (
     KAPPA_SPLIT,
     MIN_DAMPING,
@@ -164,7 +165,7 @@ def flexibility_rows(table: GreenTable, grid: InterfaceGrid, freq_index, ky) -> 
     return out
 
 
-@nb.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
+@jitted(fastmath={"reassoc", "contract"}, parallel=True)
 def _rows_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, reference, freq_index,
                  ky, kx_nodes, weights, out):
     """``out[q, p, m] = Σ_n G_zz(k_r,n) weights[f, m, n]``, k_r,n = (k_x,n² + k_y²)^½ (surface
@@ -241,7 +242,7 @@ def solve_interface(rows, grid: InterfaceGrid, *, rocking: bool = True) -> Inter
     return InterfaceSolution(vertical, rocking_stiffness, traction_v, traction_r)
 
 
-@nb.njit(cache=True, parallel=True)
+@jitted(parallel=True)
 def _solve_halves(rows, x_half, v, w, rocking):
     """Per pair: (T + H) v = 1 and, if `rocking`, (T − H) w = x on the left half of the mesh,
     with T_ij = F_|i−j| and H_ij = F_{n_e−1−i−j} (the mirror images); Gaussian elimination

@@ -49,6 +49,8 @@ import numba as nb
 import numpy as np
 import scipy.special as sp
 
+from railvib._jit import jitted
+
 __all__ = ["GAUSS_ORDER", "AdaptiveResult", "filon_weights", "gauss_panels",
            "integrate_adaptive", "spherical_bessel_orders"]
 
@@ -71,7 +73,7 @@ SERIES_TERMS = 30
 largest)."""
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _bessel_series(l, x):
     """j_l(x) by its power series x^l/(2l+1)!! Σ_k (−x²/2)^k / (k! (2l+3)(2l+5)…(2l+2k+1))."""
     lead = 1.0
@@ -86,7 +88,7 @@ def _bessel_series(l, x):
     return lead * total
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _bessel_orders(x, out):
     """j_0(x) … j_{p−1}(x) into out (p,), any real x (odd orders are odd in x)."""
     p = out.shape[0]
@@ -107,7 +109,7 @@ def _bessel_orders(x, out):
             out[l - 1] = below
 
 
-@nb.njit(cache=True)
+@jitted
 def spherical_bessel_orders(x):
     """Spherical Bessel functions j_0 … j_{p−1} (p = GAUSS_ORDER) at x, shape (n, p)."""
     out = np.empty((x.shape[0], GAUSS_ORDER))
@@ -116,7 +118,7 @@ def spherical_bessel_orders(x):
     return out
 
 
-@nb.njit(cache=True, parallel=True)
+@jitted(parallel=True)
 def _filon_kernel(mid, half, distance, moment_re, moment_im, out):
     """out[q, i, j·p + n] = h_j e^{i m_j d_i} M_n(h_j d_i) for panels j of row q."""
     n_row, n_panel = mid.shape

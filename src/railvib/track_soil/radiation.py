@@ -52,6 +52,7 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
+from railvib._jit import jitted
 from railvib.track_soil import interface
 from railvib.track_soil.green_table import (
     KAPPA_SPLIT,
@@ -183,7 +184,7 @@ def radiated_field(table: GreenTable, grid: ReceiverGrid, receiver_tables, freq_
     return out
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform, i_zz, i_rz, f, k_r, k0):
     """(G_zz, G_rz / k_r) at k_r: H_zz/k_r and H_rz/k_r² [m³/N, m²/N]."""
     kappa = k_r / k0
@@ -193,7 +194,7 @@ def _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform, i_zz, i_r
     return g_zz, g_rz
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _add_four(acc_re, acc_im, c_0, c_1, c_2, c_3, row_0, row_1, row_2, row_3):
     """acc += Σ_i c_i row_i for four complex coefficients and real rows (real and imaginary
     parts apart)."""
@@ -204,7 +205,7 @@ def _add_four(acc_re, acc_im, c_0, c_1, c_2, c_3, row_0, row_1, row_2, row_3):
                                                                     + c_3.imag * row_3[n])
 
 
-@nb.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
+@jitted(fastmath={"reassoc", "contract"}, parallel=True)
 def _field_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, reference,
                   depth_tables, depth_index, freq_index, ky, tractions, kx_nodes,
                   phase_cos, phase_sin, weight_even, weight_odd, weight_even_kx, weight_odd_kx,

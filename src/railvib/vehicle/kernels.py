@@ -27,7 +27,8 @@ N_e    tension    element force, tension > 0      N
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from railvib._jit import jitted
 
 LINEAR, TABLE = 0, 1
 
@@ -46,7 +47,7 @@ def pack_laws(elements: list[tuple[float, float, tuple | None]]) -> np.ndarray:
     return np.asarray(header + records, dtype=float)
 
 
-@njit(cache=True)
+@jitted
 def element_tension(laws, e, extension, rate):
     """Tension [N] of element `e` at `extension` [m] and `rate` [m/s]."""
     start = int(laws[1 + e])

@@ -15,6 +15,15 @@ from railvib.dynamics import kernel
 from railvib.track.assembly import assemble_track
 from railvib.track.support import Foundation, OneRailTrack
 
+NEWTON_TOLERANCE = 1e-10
+"""Newton stops when the force update is below this fraction of the largest wheel load at the
+start (or of 1 N): ten times tighter than :data:`railvib.dynamics.simulate.NEWTON_TOLERANCE`
+(the rigid rail serves the checks against closed forms)."""
+
+NEWTON_ITERATIONS = 50
+"""Most Newton iterations in a time step; the iterations of every step are returned. The steps
+converge in 2 or 3 (the Hertz drop from zero load included), so 50 only stops a step that
+would not converge."""
 
 def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed, time_step,
                        n_step, q0=None, qdot0=None, qddot0=None, force0=None):
@@ -70,5 +79,6 @@ def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed
         np.ascontiguousarray(irregularity, dtype=float), float(grid[0]), float(grid[1] - grid[0]),
         np.ascontiguousarray(wheel_start, dtype=float), float(speed),
         dt, int(n_step), force, np.zeros((0, 3), dtype=np.int64), np.zeros((0, 6)),
-        1e-10, 50, outs[0], outs[1], outs[2], outs[3], iterations, np.zeros((0, 3, n_t)))
+        NEWTON_TOLERANCE, NEWTON_ITERATIONS, outs[0], outs[1], outs[2], outs[3], iterations,
+        np.zeros((0, 3, n_t)))
     return dt * np.arange(n_t), outs[0], outs[1], iterations

@@ -40,6 +40,12 @@ MAXIMUM_FREQUENCY = 1000.0
 NEWTON_TOLERANCE = 1e-9
 """Newton stops when the force update is below this fraction of the largest wheel load."""
 
+NEWTON_ITERATIONS = 30
+"""Most Newton iterations in a time step; a step still not converged counts as a failure (a
+warning says how many). With the exact Hertz slope the steps converge in 2 or 3 iterations (3
+at impacts and contact losses: the t2000 over 2 mm steps up and down at 30 and 100 km/h), so
+30 only stops a step that would not converge, such as one too long for the contact."""
+
 
 def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time_step=None,
              track_start=None, track_end=None, maximum_frequency=MAXIMUM_FREQUENCY,
@@ -156,8 +162,8 @@ def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time
         u, np.zeros_like(u), np.zeros_like(u), rail_window, window_start, rail_index,
         hertz, np.ascontiguousarray(irregularity), float(grid[0]), float(grid[1] - grid[0]),
         wheel_start, speed, dt, n_step, F, dofs, np.ascontiguousarray(coefficients),
-        NEWTON_TOLERANCE, 30, out["force"], out["wheel"], out["rail"], out["irregularity"],
-        iterations, records)
+        NEWTON_TOLERANCE, NEWTON_ITERATIONS, out["force"], out["wheel"], out["rail"],
+        out["irregularity"], iterations, records)
     loop_seconds = time.perf_counter() - clock
     if failures:
         warnings.warn(f"Newton iterations did not converge in {failures} of {n_step} time "

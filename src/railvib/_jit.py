@@ -12,6 +12,10 @@ reach numba (the others keep numba's defaults)::
     @jitted(parallel=True)                    # prange loops on threads
     @jitted(inline=True)                      # inlined into its callers (numba IR)
     @jitted(SIGNATURE)                        # compiled at import for one explicit signature
+
+A kernel with many arrays takes them grouped in NamedTuples (numba passes their fields as
+separate arguments, at no cost); :func:`named_tuple_type` spells such a group's numba type for
+an explicit signature.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ from __future__ import annotations
 import inspect
 
 import numba
+from numba import types
 
 
 def jitted(signature=None, *, fastmath: bool | set[str] = False, parallel: bool = False,
@@ -43,3 +48,12 @@ def jitted(signature=None, *, fastmath: bool | set[str] = False, parallel: bool 
     if signature is None:
         return numba.njit(**options)
     return numba.njit(signature, **options)
+
+
+def named_tuple_type(cls, **field_types) -> types.Type:
+    """The numba type of the NamedTuple class `cls` whose fields have the numba types given by
+    name (all of them, in the order of ``cls._fields``): the type :func:`numba.typeof` gives
+    an instance of it with values of those types."""
+    if tuple(field_types) != cls._fields:
+        raise TypeError(f"{cls.__name__} has the fields {cls._fields}, got {tuple(field_types)}")
+    return types.BaseTuple.from_types(tuple(field_types.values()), cls)

@@ -26,7 +26,7 @@ def test_product_of_the_pair_matches_the_sparse_product():
     rng = np.random.default_rng(1)
     x, z = rng.standard_normal((2, model.n_dof))
     y = np.full(model.n_dof, np.nan)                       # overwritten, not added to
-    multiply_pair(*upper_pair(model.mass, model.damping), x, z, y)
+    multiply_pair(upper_pair(model.mass, model.damping), x, z, y)
     expected = model.mass @ x + model.damping @ z
     # a sum of at most ~14 products per row: round-off on the scale of the largest row term
     np.testing.assert_allclose(y, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
@@ -81,7 +81,7 @@ def test_twisted_solve_matches_dense_with_and_without_foundation_coupling():
         b = np.random.default_rng(3).standard_normal(n)
         keep = b.copy()
         x = np.full(n, np.nan)
-        solve_twisted(*twisted.arrays(), b, x)
+        solve_twisted(twisted.arrays(), b, x)
         np.testing.assert_array_equal(b, keep)             # the right-hand side is kept
         # A ~ 4M/dt^2 is well conditioned (cond ~2e4): a backward-stable solve is good to
         # ~1e-12 entry by entry (measured up to 9e-14)
@@ -99,6 +99,6 @@ def test_twisted_solve_of_matrices_shorter_than_the_band():
         assert twisted.banded
         b = rng.standard_normal(n)
         x = np.full(n, np.nan)
-        solve_twisted(*twisted.arrays(), b, x)
+        solve_twisted(twisted.arrays(), b, x)
         # condition numbers of a few here: a backward-stable solve is exact to a few ulps
         np.testing.assert_allclose(x, np.linalg.solve(dense, b), rtol=1e-12, atol=0)

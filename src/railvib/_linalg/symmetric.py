@@ -23,17 +23,36 @@ y       y               the result A x + B z, shape (n,)               any
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 import scipy.sparse
-from numba import uint64
+from numba import types, uint64
 
-from railvib._jit import jitted
+from railvib._jit import jitted, named_tuple_type
 
 
-def upper_pair(a, b):
+class UpperPair(NamedTuple):
+    """Two symmetric matrices A, B of one pattern by their strict upper triangles (compressed
+    columns of the union of their patterns) and diagonals; from :func:`upper_pair`."""
+
+    column_start: np.ndarray   # (n + 1,) int64, first entry of each column
+    row_index: np.ndarray      # (nnz,) int64, row of each entry
+    a_upper: np.ndarray        # (nnz,) A_ij, i < j
+    b_upper: np.ndarray        # (nnz,) B_ij, i < j
+    a_diagonal: np.ndarray     # (n,) A_jj
+    b_diagonal: np.ndarray     # (n,) B_jj
+
+
+_I1, _A1 = types.int64[::1], types.float64[::1]
+UPPER_PAIR = named_tuple_type(UpperPair, column_start=_I1, row_index=_I1, a_upper=_A1,
+                              b_upper=_A1, a_diagonal=_A1, b_diagonal=_A1)
+"""Numba type of :class:`UpperPair` (for explicit signatures of its callers)."""
+
+
+def upper_pair(a, b) -> UpperPair:
     """The strict upper triangles and diagonals of the symmetric sparse `a` and `b` (n, n) on
-    the union of their patterns: ``(column_start (n + 1,), row_index (nnz,), a_upper (nnz,),
-    b_upper (nnz,), a_diagonal (n,), b_diagonal (n,))``."""
+    the union of their patterns (:class:`UpperPair`)."""
     a, b = scipy.sparse.csc_array(a), scipy.sparse.csc_array(b)
     pattern = scipy.sparse.csc_array(scipy.sparse.triu(abs(a) + abs(b), k=1))
     pattern.sort_indices()
@@ -44,16 +63,18 @@ def upper_pair(a, b):
     def values(m):
         return np.ascontiguousarray(np.asarray(m[row_index, columns]).ravel(), dtype=float)
 
-    return (column_start, row_index, values(a), values(b),
-            np.ascontiguousarray(a.diagonal(), dtype=float),
-            np.ascontiguousarray(b.diagonal(), dtype=float))
+    return UpperPair(column_start, row_index, values(a), values(b),
+                     np.ascontiguousarray(a.diagonal(), dtype=float),
+                     np.ascontiguousarray(b.diagonal(), dtype=float))
 
 
 @jitted
-def multiply_pair(column_start, row_index, a_upper, b_upper, a_diagonal, b_diagonal, x, z, y):
-    """Write y = A x + B z (shapes (n,)) for the symmetric A, B from :func:`upper_pair`.
+def multiply_pair(pair, x, z, y):
+    """Write y = A x + B z (shapes (n,)) for the symmetric A, B of `pair`
+    (:class:`UpperPair`, from :func:`upper_pair`).
 
     Indices are cast to unsigned integers, so numba drops its negative-index wraparound."""
+    column_start, row_index, a_upper, b_upper, a_diagonal, b_diagonal = pair
     n = a_diagonal.size
     for j in range(n):
         y[j] = 0.0

@@ -48,19 +48,55 @@ D⁻¹     scale           1/U_jj of every dof of L and R (1 on S), (n,)       a
 from __future__ import annotations
 
 import dataclasses
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse
-from numba import uint64
+from numba import types, uint64
 
-from railvib._jit import jitted
+from railvib._jit import jitted, named_tuple_type
 from railvib._linalg import band, skyline
+
+
+class TwistedArrays(NamedTuple):
+    """The arrays and sizes of a :class:`TwistedFactor` that :func:`solve_twisted` reads
+    (notation table; the skyline layout of :mod:`.skyline`, the band rows of :mod:`.band`)."""
+
+    left_unit: np.ndarray        # Ũ_L, unit diagonal
+    left_top: np.ndarray
+    left_start: np.ndarray
+    left_groups: np.ndarray
+    right_unit: np.ndarray       # Ũ_R, unit diagonal, reversed order
+    right_top: np.ndarray
+    right_start: np.ndarray
+    right_groups: np.ndarray
+    n_left: int
+    n_separator: int
+    border_left: np.ndarray
+    left_row: int
+    border_right: np.ndarray
+    right_row: int
+    separator: np.ndarray
+    scale: np.ndarray
+    band_left: np.ndarray        # forward rows of Ũ_L, or (0, 5): the skyline loops
+    band_left_back: np.ndarray   # backward rows of Ũ_L
+    band_right: np.ndarray       # forward rows of Ũ_R
+    band_right_back: np.ndarray  # backward rows of Ũ_R
+
+
+_F1, _I1, _F2, _I = types.float64[::1], types.int64[::1], types.float64[:, ::1], types.int64
+TWISTED_ARRAYS = named_tuple_type(
+    TwistedArrays, left_unit=_F1, left_top=_I1, left_start=_I1, left_groups=_I1,
+    right_unit=_F1, right_top=_I1, right_start=_I1, right_groups=_I1, n_left=_I, n_separator=_I,
+    border_left=_F2, left_row=_I, border_right=_F2, right_row=_I, separator=_F2, scale=_F1,
+    band_left=_F2, band_left_back=_F2, band_right=_F2, band_right_back=_F2)
+"""Numba type of :class:`TwistedArrays` (for explicit signatures of its callers)."""
 
 
 @dataclasses.dataclass(frozen=True)
 class TwistedFactor:
-    """The factor of :func:`twisted_factor`; :meth:`arrays` in the order of
-    :func:`solve_twisted`."""
+    """The factor of :func:`twisted_factor`; :meth:`arrays` gives what :func:`solve_twisted`
+    reads."""
 
     n_left: int
     n_separator: int
@@ -75,10 +111,10 @@ class TwistedFactor:
     band: tuple          # (forward, backward) rows of U_L, then of U_R (:mod:`.band`); or
                          # four (0, 5) arrays: the skyline loops
 
-    def arrays(self) -> tuple:
-        return (*self.left, *self.right, self.n_left, self.n_separator, self.border_left,
-                self.left_row, self.border_right, self.right_row, self.separator, self.scale,
-                *self.band)
+    def arrays(self) -> TwistedArrays:
+        return TwistedArrays(*self.left, *self.right, self.n_left, self.n_separator,
+                             self.border_left, self.left_row, self.border_right, self.right_row,
+                             self.separator, self.scale, *self.band)
 
     @property
     def banded(self) -> bool:
@@ -177,15 +213,16 @@ def twisted_factor(matrix) -> TwistedFactor:
 
 
 @jitted
-def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
-                  border_left, left_row, border_right, right_row, separator, scale,
-                  band_left, band_left_back, band_right, band_right_back, b, x):
+def solve_twisted(factor, b, x):
     """Write the solution of A x = b into `x` (shape (n,)), A factored by
-    :func:`twisted_factor` (whose :meth:`TwistedFactor.arrays` are the first arguments); `b`
-    is left unchanged. Dof ``n - 1 - k`` of A is dof ``k`` of the reversed right part.
+    :func:`twisted_factor` (`factor`: its :meth:`TwistedFactor.arrays`); `b` is left unchanged.
+    Dof ``n - 1 - k`` of A is dof ``k`` of the reversed right part.
 
     The skyline indices are cast to unsigned integers: numba then drops its negative-index
     wraparound, which took a fifth of the time of these short loops."""
+    (lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s, border_left, left_row,
+     border_right, right_row, separator, scale, band_left, band_left_back, band_right,
+     band_right_back) = factor
     one = uint64(1)
     n = b.size
     last = uint64(n - 1)

@@ -25,6 +25,7 @@ NEWTON_ITERATIONS = 50
 converge in 2 or 3 (the Hertz drop from zero load included), so 50 only stops a step that
 would not converge."""
 
+
 def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed, time_step,
                        n_step, q0=None, qdot0=None, qddot0=None, force0=None):
     """Run the loop for `n_step` steps of `time_step` [s] on a rigid rail.
@@ -68,17 +69,28 @@ def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed
     outs = [np.zeros((n_w, n_t)) for _ in range(4)]
     iterations = np.zeros(n_t, dtype=np.int64)
     c = vehicle.compiled
+    n_dof = model.n_dof
     kernel.integrate(
-        c.mass_matrix_and_force, c.wheel_contact, c.params, c.laws, q, qdot, qddot,
-        effective_inverse, jac, np.ascontiguousarray(vehicle.contact_reference, dtype=float),
-        *twisted_factor(A).arrays(),
-        *product,
-        model.element_dofs, model.element_length, model.y_start, np.zeros(model.n_dof),
-        np.zeros(model.n_dof), np.zeros(model.n_dof), np.zeros((rail.size, 1)),
-        np.zeros(rail.size, dtype=np.int64), rail_index, hertz,
-        np.ascontiguousarray(irregularity, dtype=float), float(grid[0]), float(grid[1] - grid[0]),
-        np.ascontiguousarray(wheel_start, dtype=float), float(speed),
-        dt, int(n_step), force, np.zeros((0, 3), dtype=np.int64), np.zeros((0, 6)),
-        NEWTON_TOLERANCE, NEWTON_ITERATIONS, outs[0], outs[1], outs[2], outs[3], iterations,
-        np.zeros((0, 3, n_t)))
+        c.mass_matrix_and_force, c.wheel_contact,
+        kernel.VehicleArrays(
+            params=c.params, laws=c.laws, q=q, qdot=qdot, qddot=qddot,
+            effective_inverse=effective_inverse, force_jacobian=jac,
+            reference=np.ascontiguousarray(vehicle.contact_reference, dtype=float)),
+        kernel.TrackMatrices(factor=twisted_factor(A).arrays(), mass_damping=product),
+        kernel.TrackArrays(         # the rail does not move: zero rows of A^{-1}, G = 0
+            element_dofs=model.element_dofs, element_length=model.element_length,
+            y_start=model.y_start, u=np.zeros(n_dof), udot=np.zeros(n_dof),
+            uddot=np.zeros(n_dof), rail_window=np.zeros((rail.size, 1)),
+            window_start=np.zeros(rail.size, dtype=np.int64), rail_index=rail_index),
+        kernel.ContactArrays(
+            hertz=hertz, irregularity=np.ascontiguousarray(irregularity, dtype=float),
+            grid_start=float(grid[0]), grid_spacing=float(grid[1] - grid[0]),
+            wheel_start=np.ascontiguousarray(wheel_start, dtype=float), speed=float(speed),
+            force=force),
+        kernel.Solver(dt=dt, n_step=int(n_step), tolerance=NEWTON_TOLERANCE,
+                      max_iterations=NEWTON_ITERATIONS),
+        kernel.Outputs(
+            record_dofs=np.zeros((0, 3), dtype=np.int64), record_coefficients=np.zeros((0, 6)),
+            force=outs[0], wheel=outs[1], rail=outs[2], irregularity=outs[3],
+            iterations=iterations, records=np.zeros((0, 3, n_t))))
     return dt * np.arange(n_t), outs[0], outs[1], iterations

@@ -152,18 +152,30 @@ def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time
     iterations = np.zeros(n_t, dtype=np.int64)
     records = np.zeros((len(record), 3, n_t))
     compiled = vehicle.compiled
+    arguments = (
+        kernel.VehicleArrays(
+            params=compiled.params, laws=compiled.laws, q=q, qdot=np.zeros_like(q),
+            qddot=np.zeros_like(q), effective_inverse=effective_inverse,
+            force_jacobian=force_jacobian,
+            reference=np.ascontiguousarray(vehicle.contact_reference, dtype=float)),
+        kernel.TrackMatrices(factor=twisted.arrays(), mass_damping=product),
+        kernel.TrackArrays(
+            element_dofs=model.element_dofs, element_length=model.element_length,
+            y_start=model.y_start, u=u, udot=np.zeros_like(u), uddot=np.zeros_like(u),
+            rail_window=rail_window, window_start=window_start, rail_index=rail_index),
+        kernel.ContactArrays(
+            hertz=hertz, irregularity=np.ascontiguousarray(irregularity),
+            grid_start=float(grid[0]), grid_spacing=float(grid[1] - grid[0]),
+            wheel_start=wheel_start, speed=speed, force=F),
+        kernel.Solver(dt=dt, n_step=n_step, tolerance=NEWTON_TOLERANCE,
+                      max_iterations=NEWTON_ITERATIONS),
+        kernel.Outputs(
+            record_dofs=dofs, record_coefficients=np.ascontiguousarray(coefficients),
+            force=out["force"], wheel=out["wheel"], rail=out["rail"],
+            irregularity=out["irregularity"], iterations=iterations, records=records))
     clock = time.perf_counter()
-    failures = kernel.integrate(
-        compiled.mass_matrix_and_force, compiled.wheel_contact,
-        compiled.params, compiled.laws, q, np.zeros_like(q), np.zeros_like(q),
-        effective_inverse, force_jacobian, np.ascontiguousarray(vehicle.contact_reference,
-                                                                dtype=float),
-        *twisted.arrays(), *product, model.element_dofs, model.element_length, model.y_start,
-        u, np.zeros_like(u), np.zeros_like(u), rail_window, window_start, rail_index,
-        hertz, np.ascontiguousarray(irregularity), float(grid[0]), float(grid[1] - grid[0]),
-        wheel_start, speed, dt, n_step, F, dofs, np.ascontiguousarray(coefficients),
-        NEWTON_TOLERANCE, NEWTON_ITERATIONS, out["force"], out["wheel"], out["rail"],
-        out["irregularity"], iterations, records)
+    failures = kernel.integrate(compiled.mass_matrix_and_force, compiled.wheel_contact,
+                                *arguments)
     loop_seconds = time.perf_counter() - clock
     if failures:
         warnings.warn(f"Newton iterations did not converge in {failures} of {n_step} time "

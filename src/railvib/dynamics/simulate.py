@@ -97,26 +97,67 @@ def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time
                          f"{y_first - length:g}", unit="m")
     duration = (y_last - y_first + length) / speed
     n_step = math.ceil(duration / dt)
-    d = one_rail.sleeper_spacing
-    y0 = y_first - length - TRACK_MARGIN
-    n_sleeper = math.ceil((y_last + length + TRACK_MARGIN - y0) / d) + 1
-    sleepers = y0 + d * np.arange(n_sleeper)
-    factor = np.ones(n_sleeper)
-    for defect in defects:
-        if hasattr(defect, "support_factor"):
-            factor *= defect.support_factor(sleepers)
-    n_e = n_elements_per_bay or elements_per_bay(one_rail, maximum_frequency=maximum_frequency)
-    model = assemble_track(one_rail, found, y_start=y0, n_sleeper=n_sleeper,
-                           elements_per_bay=n_e, support_factor=factor)
+    model = _passage_track(one_rail, found, defects, y_first - length - TRACK_MARGIN,
+                           y_last + length + TRACK_MARGIN,
+                           n_elements_per_bay or elements_per_bay(
+                               one_rail, maximum_frequency=maximum_frequency))
 
     wheel_start = y_first + offsets
-    grid, irregularity = irregularities(defects, y_start=y0, y_end=model.y_end,
+    grid, irregularity = irregularities(defects, y_start=model.y_start, y_end=model.y_end,
                                         wheel_radius=radius)
     r0 = np.array([np.interp(y, grid, irregularity[i]) for i, y in enumerate(wheel_start)])
     q, F, u = static_equilibrium(vehicle, model, wheel_y=wheel_start, hertz=hertz,
                                  irregularity=r0)
     static_load = F.copy()
 
+    record = _record_sleepers(model, defects, record_sleepers, y_first, y_last)
+    matrices, track_arrays = _loop_track(model, u, dt)
+    outputs = _loop_outputs(model, one_rail, found, record, F.size, n_step + 1)
+    compiled = vehicle.compiled
+    arguments = (
+        _loop_vehicle(vehicle, q, F.size, dt), matrices, track_arrays,
+        kernel.ContactArrays(
+            hertz=hertz, irregularity=np.ascontiguousarray(irregularity),
+            grid_start=float(grid[0]), grid_spacing=float(grid[1] - grid[0]),
+            wheel_start=wheel_start, speed=speed, force=F),
+        kernel.Solver(dt=dt, n_step=n_step, tolerance=NEWTON_TOLERANCE,
+                      max_iterations=NEWTON_ITERATIONS),
+        outputs)
+    clock = time.perf_counter()
+    failures = kernel.integrate(compiled.mass_matrix_and_force, compiled.wheel_contact,
+                                *arguments)
+    loop_seconds = time.perf_counter() - clock
+    if failures:
+        warnings.warn(f"Newton iterations did not converge in {failures} of {n_step} time "
+                      "steps; try a smaller time_step", RuntimeWarning, stacklevel=2)
+
+    from railvib.dynamics.result import build_dataset
+
+    out = {name: getattr(outputs, name) for name in ("force", "wheel", "rail", "irregularity")}
+    return build_dataset(
+        vehicle=vehicle, model=model, out=out, iterations=outputs.iterations,
+        records=outputs.records, record=record, static_load=static_load,
+        wheel_start=wheel_start, speed=speed, dt=dt, hertz=hertz, failures=int(failures),
+        track_start=y_first, track_end=y_last, loop_seconds=loop_seconds)
+
+
+def _passage_track(one_rail, found, defects, y_start, y_end, n_elements_per_bay):
+    """The finite-element track from `y_start` [m] covering `y_end`, sleeper by sleeper, with
+    the change of support of the defects that have one."""
+    d = one_rail.sleeper_spacing
+    n_sleeper = math.ceil((y_end - y_start) / d) + 1
+    sleepers = y_start + d * np.arange(n_sleeper)
+    factor = np.ones(n_sleeper)
+    for defect in defects:
+        if hasattr(defect, "support_factor"):
+            factor *= defect.support_factor(sleepers)
+    return assemble_track(one_rail, found, y_start=y_start, n_sleeper=n_sleeper,
+                          elements_per_bay=n_elements_per_bay, support_factor=factor)
+
+
+def _loop_track(model, u, dt) -> tuple[kernel.TrackMatrices, kernel.TrackArrays]:
+    """The track as the loop takes it, from the static displacement `u`: the factor of
+    A = K + 2/Δt C + 4/Δt² M and the M, C product, and the rows of A^{-1} at the rail."""
     c0, c1 = 4 / dt**2, 2 / dt
     A = model.stiffness + c1 * model.damping + c0 * model.mass
     factor_values = skyline.factor(model.skyline(A), model.top, model.start)
@@ -129,65 +170,47 @@ def simulate(vehicle, track, defects, speed, *, soil=None, foundation=None, time
     except ValueError as error:
         raise InputError("track_end", model.y_end, f"a shorter passage: {error}",
                          unit="m") from None
-    product = upper_pair(model.mass, model.damping)        # M x + C y in the loop
-    twisted = twisted_factor(A)                            # its solves
+    matrices = kernel.TrackMatrices(factor=twisted_factor(A).arrays(),
+                                    mass_damping=upper_pair(model.mass, model.damping))
+    arrays = kernel.TrackArrays(
+        element_dofs=model.element_dofs, element_length=model.element_length,
+        y_start=model.y_start, u=u, udot=np.zeros_like(u), uddot=np.zeros_like(u),
+        rail_window=rail_window, window_start=window_start, rail_index=rail_index)
+    return matrices, arrays
 
+
+def _loop_vehicle(vehicle, q, n_wheel, dt) -> kernel.VehicleArrays:
+    """The vehicle as the loop takes it, at rest at `q`: its Newmark tangent M_eff (inverted)
+    and the derivative of its forces with respect to the `n_wheel` contact forces."""
     M_v, C_v, K_v = vehicle.linearize()
     effective_inverse = np.ascontiguousarray(np.linalg.inv(
         M_v + kernel.GAMMA * dt * C_v + kernel.BETA * dt * dt * K_v))
     zero = np.zeros(q.size)
-    base = vehicle.mass_matrix_and_force(q, zero, np.zeros(F.size))[1]
+    base = vehicle.mass_matrix_and_force(q, zero, np.zeros(n_wheel))[1]
     force_jacobian = np.ascontiguousarray(np.stack(
-        [vehicle.mass_matrix_and_force(q, zero, np.eye(F.size)[i])[1] - base
-         for i in range(F.size)], axis=1))
+        [vehicle.mass_matrix_and_force(q, zero, np.eye(n_wheel)[i])[1] - base
+         for i in range(n_wheel)], axis=1))
+    compiled = vehicle.compiled
+    return kernel.VehicleArrays(
+        params=compiled.params, laws=compiled.laws, q=q, qdot=np.zeros_like(q),
+        qddot=np.zeros_like(q), effective_inverse=effective_inverse,
+        force_jacobian=force_jacobian,
+        reference=np.ascontiguousarray(vehicle.contact_reference, dtype=float))
 
-    record = _record_sleepers(model, defects, record_sleepers, y_first, y_last)
-    dofs = np.ascontiguousarray(model.sleeper_dofs[record])
+
+def _loop_outputs(model, one_rail, found, record, n_wheel, n_time) -> kernel.Outputs:
+    """Zeroed output buffers of the loop for `n_time` samples, and the dofs and support
+    coefficients of the recorded sleepers `record` (indices)."""
     t = one_rail
     coefficients = np.array([[model.support_factor[j] * t.pad_stiffness, t.pad_damping,
                               model.support_factor[j] * t.ballast_stiffness, t.ballast_damping,
                               found.stiffness / 2, found.damping / 2] for j in record])
-    n_t, n_w = n_step + 1, F.size
-    out = {name: np.zeros((n_w, n_t)) for name in ("force", "wheel", "rail", "irregularity")}
-    iterations = np.zeros(n_t, dtype=np.int64)
-    records = np.zeros((len(record), 3, n_t))
-    compiled = vehicle.compiled
-    arguments = (
-        kernel.VehicleArrays(
-            params=compiled.params, laws=compiled.laws, q=q, qdot=np.zeros_like(q),
-            qddot=np.zeros_like(q), effective_inverse=effective_inverse,
-            force_jacobian=force_jacobian,
-            reference=np.ascontiguousarray(vehicle.contact_reference, dtype=float)),
-        kernel.TrackMatrices(factor=twisted.arrays(), mass_damping=product),
-        kernel.TrackArrays(
-            element_dofs=model.element_dofs, element_length=model.element_length,
-            y_start=model.y_start, u=u, udot=np.zeros_like(u), uddot=np.zeros_like(u),
-            rail_window=rail_window, window_start=window_start, rail_index=rail_index),
-        kernel.ContactArrays(
-            hertz=hertz, irregularity=np.ascontiguousarray(irregularity),
-            grid_start=float(grid[0]), grid_spacing=float(grid[1] - grid[0]),
-            wheel_start=wheel_start, speed=speed, force=F),
-        kernel.Solver(dt=dt, n_step=n_step, tolerance=NEWTON_TOLERANCE,
-                      max_iterations=NEWTON_ITERATIONS),
-        kernel.Outputs(
-            record_dofs=dofs, record_coefficients=np.ascontiguousarray(coefficients),
-            force=out["force"], wheel=out["wheel"], rail=out["rail"],
-            irregularity=out["irregularity"], iterations=iterations, records=records))
-    clock = time.perf_counter()
-    failures = kernel.integrate(compiled.mass_matrix_and_force, compiled.wheel_contact,
-                                *arguments)
-    loop_seconds = time.perf_counter() - clock
-    if failures:
-        warnings.warn(f"Newton iterations did not converge in {failures} of {n_step} time "
-                      "steps; try a smaller time_step", RuntimeWarning, stacklevel=2)
-
-    from railvib.dynamics.result import build_dataset
-
-    return build_dataset(
-        vehicle=vehicle, model=model, out=out, iterations=iterations, records=records,
-        record=record, static_load=static_load, wheel_start=wheel_start, speed=speed, dt=dt,
-        hertz=hertz, failures=int(failures), track_start=y_first, track_end=y_last,
-        loop_seconds=loop_seconds)
+    return kernel.Outputs(
+        record_dofs=np.ascontiguousarray(model.sleeper_dofs[record]),
+        record_coefficients=np.ascontiguousarray(coefficients),
+        force=np.zeros((n_wheel, n_time)), wheel=np.zeros((n_wheel, n_time)),
+        rail=np.zeros((n_wheel, n_time)), irregularity=np.zeros((n_wheel, n_time)),
+        iterations=np.zeros(n_time, dtype=np.int64), records=np.zeros((len(record), 3, n_time)))
 
 
 def _foundation(track, soil, foundation) -> Foundation:

@@ -218,21 +218,67 @@ def solve_twisted(factor, b, x):
     :func:`twisted_factor` (`factor`: its :meth:`TwistedFactor.arrays`); `b` is left unchanged.
     Dof ``n - 1 - k`` of A is dof ``k`` of the reversed right part.
 
-    The skyline indices are cast to unsigned integers: numba then drops its negative-index
-    wraparound, which took a fifth of the time of these short loops."""
+    The substitutions of L and R run on the dense band rows (:mod:`.band`) where the factor
+    has them, else on the skyline columns (:func:`_forward_skyline`,
+    :func:`_backward_skyline`)."""
     (lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s, border_left, left_row,
      border_right, right_row, separator, scale, band_left, band_left_back, band_right,
      band_right_back) = factor
-    one = uint64(1)
     n = b.size
-    last = uint64(n - 1)
-    n_gl = lgroups.size - 1
-    n_gr = rgroups.size - 1
     banded = band_left.shape[0] == m and m > 0
     if banded:                                             # Ũ^T (D y) = b, both parts
         band.forward_pair(band_left, band_right, b, x)
-        n_gl = n_gr = 0
-    for t in range(max(n_gl, n_gr)):                       # U^T y = b, both parts
+    else:
+        _forward_skyline(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, b, x)
+    for i in range(n):                                     # y = D^{-1} (D y) on L and R
+        x[i] *= scale[i]
+    n_bl = border_left.shape[0]
+    n_br = border_right.shape[0]
+    for c in range(s):                                     # the separator: U_S^T y_S = t
+        acc = b[m + c]
+        for r in range(n_bl):
+            acc -= border_left[r, c] * x[left_row + r]
+        for r in range(n_br):
+            acc -= border_right[r, c] * x[n - 1 - (right_row + r)]
+        for k in range(c):
+            acc -= separator[k, c] * x[m + k]
+        x[m + c] = acc / separator[c, c]
+    for c in range(s - 1, -1, -1):                         # U_S x_S = y_S
+        acc = x[m + c]
+        for k in range(c + 1, s):
+            acc -= separator[c, k] * x[m + k]
+        x[m + c] = acc / separator[c, c]
+    for r in range(n_bl):                                  # y -= B x_S on both parts
+        acc = 0.0
+        for c in range(s):
+            acc += border_left[r, c] * x[m + c]
+        x[left_row + r] -= acc
+    for r in range(n_br):
+        acc = 0.0
+        for c in range(s):
+            acc += border_right[r, c] * x[m + c]
+        x[n - 1 - (right_row + r)] -= acc
+    for i in range(n):                                     # Ũ x = D^{-1} y (S: scale 1)
+        x[i] *= scale[i]
+    if banded:
+        band.backward_pair(band_left_back, band_right_back, x)
+    else:
+        _backward_skyline(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, x)
+
+
+@jitted
+def _forward_skyline(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, b, x):
+    """U^T y = b on both parts, by skyline columns (a rail node's two columns together), the
+    unit factors of L and R (`lu`, `ru`) in the skyline layout (`*top`, `*start`, `*groups`);
+    writes y (scaled by D, :func:`solve_twisted`) on L and R into `x`.
+
+    The skyline indices are cast to unsigned integers: numba then drops its negative-index
+    wraparound, which took a fifth of the time of these short loops."""
+    one = uint64(1)
+    last = uint64(b.size - 1)
+    n_gl = lgroups.size - 1
+    n_gr = rgroups.size - 1
+    for t in range(max(n_gl, n_gr)):
         if t < n_gl:
             j = uint64(lgroups[t])
             tj = uint64(ltop[j])
@@ -273,40 +319,17 @@ def solve_twisted(factor, b, x):
                 for k in range(tj, j):
                     s_ -= ru[base + k] * x[last - k]
                 x[last - j] = s_
-    for i in range(n):                                     # y = D^{-1} (D y) on L and R
-        x[i] *= scale[i]
-    n_bl = border_left.shape[0]
-    n_br = border_right.shape[0]
-    for c in range(s):                                     # the separator: U_S^T y_S = t
-        acc = b[m + c]
-        for r in range(n_bl):
-            acc -= border_left[r, c] * x[left_row + r]
-        for r in range(n_br):
-            acc -= border_right[r, c] * x[n - 1 - (right_row + r)]
-        for k in range(c):
-            acc -= separator[k, c] * x[m + k]
-        x[m + c] = acc / separator[c, c]
-    for c in range(s - 1, -1, -1):                         # U_S x_S = y_S
-        acc = x[m + c]
-        for k in range(c + 1, s):
-            acc -= separator[c, k] * x[m + k]
-        x[m + c] = acc / separator[c, c]
-    for r in range(n_bl):                                  # y -= B x_S on both parts
-        acc = 0.0
-        for c in range(s):
-            acc += border_left[r, c] * x[m + c]
-        x[left_row + r] -= acc
-    for r in range(n_br):
-        acc = 0.0
-        for c in range(s):
-            acc += border_right[r, c] * x[m + c]
-        x[n - 1 - (right_row + r)] -= acc
-    for i in range(n):                                     # Ũ x = D^{-1} y (S: scale 1)
-        x[i] *= scale[i]
-    if banded:
-        band.backward_pair(band_left_back, band_right_back, x)
-        n_gl = n_gr = 0
-    for t in range(max(n_gl, n_gr)):                       # Ũ x = D^{-1} y, both parts
+
+
+@jitted
+def _backward_skyline(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, x):
+    """Ũ x = D^{-1} y on both parts, in place in `x`, by skyline columns from the separator
+    outwards (unsigned indices as in :func:`_forward_skyline`)."""
+    one = uint64(1)
+    last = uint64(x.size - 1)
+    n_gl = lgroups.size - 1
+    n_gr = rgroups.size - 1
+    for t in range(max(n_gl, n_gr)):
         if t < n_gl:
             g = n_gl - 1 - t
             j = uint64(lgroups[g])

@@ -52,6 +52,7 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
+from railvib._jit import jitted
 from railvib.track_soil import interface
 from railvib.track_soil.green_table import (
     KAPPA_SPLIT,
@@ -183,7 +184,7 @@ def radiated_field(table: GreenTable, grid: ReceiverGrid, receiver_tables, freq_
     return out
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform, i_zz, i_rz, f, k_r, k0):
     """(G_zz, G_rz / k_r) at k_r: H_zz/k_r and H_rz/k_r² [m³/N, m²/N]."""
     kappa = k_r / k0
@@ -193,7 +194,7 @@ def _green_pair(coefficients, end_value, kappa_nodes, step, n_uniform, i_zz, i_r
     return g_zz, g_rz
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _add_four(acc_re, acc_im, c_0, c_1, c_2, c_3, row_0, row_1, row_2, row_3):
     """acc += Σ_i c_i row_i for four complex coefficients and real rows (real and imaginary
     parts apart)."""
@@ -204,7 +205,7 @@ def _add_four(acc_re, acc_im, c_0, c_1, c_2, c_3, row_0, row_1, row_2, row_3):
                                                                     + c_3.imag * row_3[n])
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _load_transform(t, phase_cos, phase_sin, ps_re, ps_im, qa_re, qa_im):
     """The load transform on the nodes of one frequency, P_s = Σ_j s_j 2cos(k_x x_j) N̂ and
     Q_a = Σ_j a_j 2sin(k_x x_j) N̂ over the left half of the mesh (the rows phase_cos,
@@ -243,7 +244,7 @@ def _load_transform(t, phase_cos, phase_sin, ps_re, ps_im, qa_re, qa_im):
     return has_anti
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _radial_wavenumbers(kx, ky, inv_k0, kappa, inv_kr, inv_kr2):
     """k_r = (k_x² + k_y²)^½ on the nodes kx: κ = k_r / k_0, 1/k_r and 1/k_r² into the rows."""
     ky2 = ky * ky
@@ -254,7 +255,7 @@ def _radial_wavenumbers(kx, ky, inv_k0, kappa, inv_kr, inv_kr2):
         kappa[n] = k_r * inv_k0
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _green_products(gr_re, gr_im, gz_re, gz_im, p_re, p_im, a_re, a_im, b_re, b_im):
     """The products a = (G_rz/k_r) P and b = G_zz P on the nodes, for one part P of the load
     transform (P_s or Q_a); complex rows as real and imaginary parts."""
@@ -265,7 +266,7 @@ def _green_products(gr_re, gr_im, gz_re, gz_im, p_re, p_im, a_re, a_im, b_re, b_
         b_im[n] = gz_re[n] * p_im[n] + gz_im[n] * p_re[n]
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _node_sums(products, has_anti, w_c, w_d, w_ckx, w_dkx):
     """The k_x integrals at one receiver as sums over the nodes with its Filon factors (C, D,
     k_x C, k_x D): (x, y, z) before the factors i, k_y and 1 of the components. `products`
@@ -297,7 +298,7 @@ def _node_sums(products, has_anti, w_c, w_d, w_ckx, w_dkx):
     return complex(x_re, x_im), complex(y_re, y_im), complex(z_re, z_im)
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _tail_amplitudes(coefficients, end_value, kappa_nodes, step, n_uniform, depth_tables, f,
                      k0, k_end, ky, amp):
     """The tail amplitudes a_c = G_c/(ik) (G_x = G_rz k/k_r, G_y = G_rz k_y/k_r, G_z = G_zz)
@@ -319,7 +320,7 @@ def _tail_amplitudes(coefficients, end_value, kappa_nodes, step, n_uniform, dept
             amp[d, i_point, 2] = gz / (1j * k)
 
 
-@nb.njit(cache=True, inline="always")
+@jitted(inline=True)
 def _add_tail(t, edge_factor, edge_factor_2, amp, k_end, acc):
     """acc (3,) += the tail beyond K at one receiver, by its two endpoint terms: the sums over
     the element edges of c_e e^{±iKd}/(id) and c_e e^{±iKd}/(id)² (edge_factor, edge_factor_2
@@ -346,7 +347,7 @@ def _add_tail(t, edge_factor, edge_factor_2, amp, k_end, acc):
         acc[c] += -a * (plus1 - parity * minus1) + da * (plus2 - parity * minus2)
 
 
-@nb.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
+@jitted(fastmath={"reassoc", "contract"}, parallel=True)
 def _field_kernel(coefficients, end_value, kappa_nodes, step, n_uniform, reference,
                   depth_tables, depth_index, freq_index, ky, tractions, kx_nodes,
                   phase_cos, phase_sin, weight_even, weight_odd, weight_even_kx, weight_odd_kx,

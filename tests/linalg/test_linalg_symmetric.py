@@ -7,9 +7,10 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse
 
-from railvib.track import Foundation, OneRailTrack, assemble_track, skyline
-from railvib.track.symmetric import multiply_pair, upper_pair
-from railvib.track.twisted import solve_twisted, twisted_factor
+from railvib._linalg import skyline
+from railvib._linalg.symmetric import multiply_pair, upper_pair
+from railvib._linalg.twisted import solve_twisted, twisted_factor
+from railvib.track import Foundation, OneRailTrack, assemble_track
 from railvib.validation.checks.references_dynamics import preset_passage_track
 
 TRACK, FOUNDATION = preset_passage_track()   # the default track, Lysmer foundation estimate
@@ -28,7 +29,7 @@ def test_product_of_the_pair_matches_the_sparse_product():
     rng = np.random.default_rng(1)
     x, z = rng.standard_normal((2, model.n_dof))
     y = np.full(model.n_dof, np.nan)                       # overwritten, not added to
-    multiply_pair(*upper_pair(model.mass, model.damping), x, z, y)
+    multiply_pair(upper_pair(model.mass, model.damping), x, z, y)
     expected = model.mass @ x + model.damping @ z
     # a sum of at most ~14 products per row: round-off on the scale of the largest row term
     np.testing.assert_allclose(y, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
@@ -72,7 +73,7 @@ def test_twisted_solve_matches_dense_with_and_without_foundation_coupling():
         twisted = twisted_factor(A)
         n, m, s = model.n_dof, twisted.n_left, twisted.n_separator
         # the foundation coupling reaches 10 dofs back: skyline loops; without it the
-        # half-bandwidth is 5 and the dense rows of track.band serve
+        # half-bandwidth is 5 and the dense rows of _linalg.band serve
         assert twisted.banded == (coupling == 0.0)
         if n_sleeper > 2:
             # a short separator near the middle: two chains of similar length
@@ -83,7 +84,7 @@ def test_twisted_solve_matches_dense_with_and_without_foundation_coupling():
         b = np.random.default_rng(3).standard_normal(n)
         keep = b.copy()
         x = np.full(n, np.nan)
-        solve_twisted(*twisted.arrays(), b, x)
+        solve_twisted(twisted.arrays(), b, x)
         np.testing.assert_array_equal(b, keep)             # the right-hand side is kept
         # A ~ 4M/dt^2 is well conditioned (cond ~2e4): a backward-stable solve is good to
         # ~1e-12 entry by entry (measured up to 9e-14)
@@ -101,6 +102,6 @@ def test_twisted_solve_of_matrices_shorter_than_the_band():
         assert twisted.banded
         b = rng.standard_normal(n)
         x = np.full(n, np.nan)
-        solve_twisted(*twisted.arrays(), b, x)
+        solve_twisted(twisted.arrays(), b, x)
         # condition numbers of a few here: a backward-stable solve is exact to a few ulps
         np.testing.assert_allclose(x, np.linalg.solve(dense, b), rtol=1e-12, atol=0)

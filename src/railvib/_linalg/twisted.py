@@ -48,18 +48,55 @@ D⁻¹     scale           1/U_jj of every dof of L and R (1 on S), (n,)       a
 from __future__ import annotations
 
 import dataclasses
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse
-from numba import njit, uint64
+from numba import types, uint64
 
-from railvib.track import band, skyline
+from railvib._jit import jitted, named_tuple_type
+from railvib._linalg import band, skyline
+
+
+class TwistedArrays(NamedTuple):
+    """The arrays and sizes of a :class:`TwistedFactor` that :func:`solve_twisted` reads
+    (notation table; the skyline layout of :mod:`.skyline`, the band rows of :mod:`.band`)."""
+
+    left_unit: np.ndarray        # Ũ_L, unit diagonal
+    left_top: np.ndarray
+    left_start: np.ndarray
+    left_groups: np.ndarray
+    right_unit: np.ndarray       # Ũ_R, unit diagonal, reversed order
+    right_top: np.ndarray
+    right_start: np.ndarray
+    right_groups: np.ndarray
+    n_left: int
+    n_separator: int
+    border_left: np.ndarray
+    left_row: int
+    border_right: np.ndarray
+    right_row: int
+    separator: np.ndarray
+    scale: np.ndarray
+    band_left: np.ndarray        # forward rows of Ũ_L, or (0, 5): the skyline loops
+    band_left_back: np.ndarray   # backward rows of Ũ_L
+    band_right: np.ndarray       # forward rows of Ũ_R
+    band_right_back: np.ndarray  # backward rows of Ũ_R
+
+
+_F1, _I1, _F2, _I = types.float64[::1], types.int64[::1], types.float64[:, ::1], types.int64
+TWISTED_ARRAYS = named_tuple_type(
+    TwistedArrays, left_unit=_F1, left_top=_I1, left_start=_I1, left_groups=_I1,
+    right_unit=_F1, right_top=_I1, right_start=_I1, right_groups=_I1, n_left=_I, n_separator=_I,
+    border_left=_F2, left_row=_I, border_right=_F2, right_row=_I, separator=_F2, scale=_F1,
+    band_left=_F2, band_left_back=_F2, band_right=_F2, band_right_back=_F2)
+"""Numba type of :class:`TwistedArrays` (for explicit signatures of its callers)."""
 
 
 @dataclasses.dataclass(frozen=True)
 class TwistedFactor:
-    """The factor of :func:`twisted_factor`; :meth:`arrays` in the order of
-    :func:`solve_twisted`."""
+    """The factor of :func:`twisted_factor`; :meth:`arrays` gives what :func:`solve_twisted`
+    reads."""
 
     n_left: int
     n_separator: int
@@ -74,10 +111,10 @@ class TwistedFactor:
     band: tuple          # (forward, backward) rows of U_L, then of U_R (:mod:`.band`); or
                          # four (0, 5) arrays: the skyline loops
 
-    def arrays(self) -> tuple:
-        return (*self.left, *self.right, self.n_left, self.n_separator, self.border_left,
-                self.left_row, self.border_right, self.right_row, self.separator, self.scale,
-                *self.band)
+    def arrays(self) -> TwistedArrays:
+        return TwistedArrays(*self.left, *self.right, self.n_left, self.n_separator,
+                             self.border_left, self.left_row, self.border_right, self.right_row,
+                             self.separator, self.scale, *self.band)
 
     @property
     def banded(self) -> bool:
@@ -175,26 +212,73 @@ def twisted_factor(matrix) -> TwistedFactor:
                          scale=scale, band=(*rows[0], *rows[1]))
 
 
-@njit(cache=True)
-def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
-                  border_left, left_row, border_right, right_row, separator, scale,
-                  band_left, band_left_back, band_right, band_right_back, b, x):
+@jitted
+def solve_twisted(factor, b, x):
     """Write the solution of A x = b into `x` (shape (n,)), A factored by
-    :func:`twisted_factor` (whose :meth:`TwistedFactor.arrays` are the first arguments); `b`
-    is left unchanged. Dof ``n - 1 - k`` of A is dof ``k`` of the reversed right part.
+    :func:`twisted_factor` (`factor`: its :meth:`TwistedFactor.arrays`); `b` is left unchanged.
+    Dof ``n - 1 - k`` of A is dof ``k`` of the reversed right part.
+
+    The substitutions of L and R run on the dense band rows (:mod:`.band`) where the factor
+    has them, else on the skyline columns (:func:`_forward_skyline`,
+    :func:`_backward_skyline`)."""
+    (lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s, border_left, left_row,
+     border_right, right_row, separator, scale, band_left, band_left_back, band_right,
+     band_right_back) = factor
+    n = b.size
+    banded = band_left.shape[0] == m and m > 0
+    if banded:                                             # Ũ^T (D y) = b, both parts
+        band.forward_pair(band_left, band_right, b, x)
+    else:
+        _forward_skyline(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, b, x)
+    for i in range(n):                                     # y = D^{-1} (D y) on L and R
+        x[i] *= scale[i]
+    n_bl = border_left.shape[0]
+    n_br = border_right.shape[0]
+    for c in range(s):                                     # the separator: U_S^T y_S = t
+        acc = b[m + c]
+        for r in range(n_bl):
+            acc -= border_left[r, c] * x[left_row + r]
+        for r in range(n_br):
+            acc -= border_right[r, c] * x[n - 1 - (right_row + r)]
+        for k in range(c):
+            acc -= separator[k, c] * x[m + k]
+        x[m + c] = acc / separator[c, c]
+    for c in range(s - 1, -1, -1):                         # U_S x_S = y_S
+        acc = x[m + c]
+        for k in range(c + 1, s):
+            acc -= separator[c, k] * x[m + k]
+        x[m + c] = acc / separator[c, c]
+    for r in range(n_bl):                                  # y -= B x_S on both parts
+        acc = 0.0
+        for c in range(s):
+            acc += border_left[r, c] * x[m + c]
+        x[left_row + r] -= acc
+    for r in range(n_br):
+        acc = 0.0
+        for c in range(s):
+            acc += border_right[r, c] * x[m + c]
+        x[n - 1 - (right_row + r)] -= acc
+    for i in range(n):                                     # Ũ x = D^{-1} y (S: scale 1)
+        x[i] *= scale[i]
+    if banded:
+        band.backward_pair(band_left_back, band_right_back, x)
+    else:
+        _backward_skyline(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, x)
+
+
+@jitted
+def _forward_skyline(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, b, x):
+    """U^T y = b on both parts, by skyline columns (a rail node's two columns together), the
+    unit factors of L and R (`lu`, `ru`) in the skyline layout (`*top`, `*start`, `*groups`);
+    writes y (scaled by D, :func:`solve_twisted`) on L and R into `x`.
 
     The skyline indices are cast to unsigned integers: numba then drops its negative-index
     wraparound, which took a fifth of the time of these short loops."""
     one = uint64(1)
-    n = b.size
-    last = uint64(n - 1)
+    last = uint64(b.size - 1)
     n_gl = lgroups.size - 1
     n_gr = rgroups.size - 1
-    banded = band_left.shape[0] == m and m > 0
-    if banded:                                             # Ũ^T (D y) = b, both parts
-        band.forward_pair(band_left, band_right, b, x)
-        n_gl = n_gr = 0
-    for t in range(max(n_gl, n_gr)):                       # U^T y = b, both parts
+    for t in range(max(n_gl, n_gr)):
         if t < n_gl:
             j = uint64(lgroups[t])
             tj = uint64(ltop[j])
@@ -235,40 +319,17 @@ def solve_twisted(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, m, s,
                 for k in range(tj, j):
                     s_ -= ru[base + k] * x[last - k]
                 x[last - j] = s_
-    for i in range(n):                                     # y = D^{-1} (D y) on L and R
-        x[i] *= scale[i]
-    n_bl = border_left.shape[0]
-    n_br = border_right.shape[0]
-    for c in range(s):                                     # the separator: U_S^T y_S = t
-        acc = b[m + c]
-        for r in range(n_bl):
-            acc -= border_left[r, c] * x[left_row + r]
-        for r in range(n_br):
-            acc -= border_right[r, c] * x[n - 1 - (right_row + r)]
-        for k in range(c):
-            acc -= separator[k, c] * x[m + k]
-        x[m + c] = acc / separator[c, c]
-    for c in range(s - 1, -1, -1):                         # U_S x_S = y_S
-        acc = x[m + c]
-        for k in range(c + 1, s):
-            acc -= separator[c, k] * x[m + k]
-        x[m + c] = acc / separator[c, c]
-    for r in range(n_bl):                                  # y -= B x_S on both parts
-        acc = 0.0
-        for c in range(s):
-            acc += border_left[r, c] * x[m + c]
-        x[left_row + r] -= acc
-    for r in range(n_br):
-        acc = 0.0
-        for c in range(s):
-            acc += border_right[r, c] * x[m + c]
-        x[n - 1 - (right_row + r)] -= acc
-    for i in range(n):                                     # Ũ x = D^{-1} y (S: scale 1)
-        x[i] *= scale[i]
-    if banded:
-        band.backward_pair(band_left_back, band_right_back, x)
-        n_gl = n_gr = 0
-    for t in range(max(n_gl, n_gr)):                       # Ũ x = D^{-1} y, both parts
+
+
+@jitted
+def _backward_skyline(lu, ltop, lstart, lgroups, ru, rtop, rstart, rgroups, x):
+    """Ũ x = D^{-1} y on both parts, in place in `x`, by skyline columns from the separator
+    outwards (unsigned indices as in :func:`_forward_skyline`)."""
+    one = uint64(1)
+    last = uint64(x.size - 1)
+    n_gl = lgroups.size - 1
+    n_gr = rgroups.size - 1
+    for t in range(max(n_gl, n_gr)):
         if t < n_gl:
             g = n_gl - 1 - t
             j = uint64(lgroups[g])

@@ -82,3 +82,16 @@ def test_track_inside_the_receivers_is_refused():
                                  "--distance", "1", "--frequency", "10"])
     assert result.exit_code == 2
     assert "outside the footprint" in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    # the message names the option the user typed, and the smallest distance allowed: half the
+    # 2.7 m ballast footprint of the preset plus the 0.1 m clearance
+    assert result.stderr.startswith("error: --distance = 1 [m]:") and "1.45 m" in result.stderr
+
+
+def test_track_mobility_without_distances_starts_beyond_the_footprint(tmp_path):
+    """The README's command: with --track and no --distance the receivers are 1 to 32 m beyond
+    the edge of the footprint (1.35 m from the centre line for the tram preset), not inside it."""
+    result = runner.invoke(app, ["mobility", "--soil", "brussels", "--track", "ballasted_tram_54e1",
+                                 "--frequency", "10", "-o", str(tmp_path)])
+    assert result.exit_code == 0, result.stderr
+    x = read_results(tmp_path / "mobility.nc")["receiver_x"].values
+    np.testing.assert_allclose(x, 1.35 + np.array([1.0, 2.0, 4.0, 8.0, 16.0, 32.0]), rtol=1e-15)

@@ -12,6 +12,7 @@ from rich.table import Table
 
 from railvib.cli.console import handle_errors, out
 from railvib.cli.values import parse_values
+from railvib.errors import InputError
 
 MAX_ROWS = 12
 """Frequencies shown in the printed table, evenly picked; the files hold them all."""
@@ -22,8 +23,10 @@ def mobility(
     soil: Annotated[str, typer.Option(
         help="A soil preset name (railvib library --kind soil) or a TOML file with a [soil] "
              "section or [[layers]] tables.")],
-    distance: Annotated[str, typer.Option(
-        help="Distances from the load [m]: 1,2,4 or start:stop:count[:log].")] = "1,2,4,8,16,32",
+    distance: Annotated[str | None, typer.Option(
+        help="Distances [m]: 1,2,4 or start:stop:count[:log]; from the load, or with --track "
+             "from the track centre line. Default: 1,2,4,8,16,32 m from the load, or with "
+             "--track that far beyond the edge of the track's footprint.")] = None,
     frequency: Annotated[str, typer.Option(
         help="Frequencies [Hz]: 5,10,20 or start:stop:count[:log].")] = "1:100:100",
     component: Annotated[str, typer.Option(
@@ -43,14 +46,38 @@ def mobility(
     from railvib.scenario.site import load_soil, load_track
 
     profile = load_soil(soil, field="--soil")
-    distances = parse_values(distance, field="--distance", unit="m")
     frequencies = parse_values(frequency, field="--frequency", unit="Hz")
     if track is None:
+        distances = parse_values(distance or DEFAULT_DISTANCES, field="--distance", unit="m")
         _point_mobility(profile, frequencies, distances, output, component=component,
                         source_depth=source_depth, receiver_depth=receiver_depth)
     else:
-        _transfer_mobility(load_track(track, field="--track"), profile, frequencies, distances,
+        model = load_track(track, field="--track")
+        _transfer_mobility(model, profile, frequencies, _track_distances(model, distance),
                            output)
+
+
+DEFAULT_DISTANCES = "1,2,4,8,16,32"
+"""Default --distance [m]: from the load, or with --track beyond the footprint's edge."""
+
+
+def _track_distances(track, distance: str | None) -> np.ndarray:
+    """Receiver distances [m] from the track centre line: `distance`, each at least
+    MIN_CLEARANCE outside the footprint, or the defaults beyond the footprint's edge."""
+    from railvib.track_soil.sections import MIN_CLEARANCE
+
+    half = 0.5 * track.footprint_width
+    if distance is None:
+        return half + parse_values(DEFAULT_DISTANCES, field="--distance", unit="m")
+    distances = parse_values(distance, field="--distance", unit="m")
+    inside = np.abs(distances) < half + MIN_CLEARANCE
+    if np.any(inside):
+        raise InputError("--distance", float(distances[inside][0]),
+                         f"must be at least {MIN_CLEARANCE:g} m outside the footprint of the "
+                         f"track, |x| >= {half + MIN_CLEARANCE:g} m from its centre line (or "
+                         "leave --distance out for distances beyond the footprint's edge)",
+                         unit="m")
+    return distances
 
 
 def _point_mobility(soil, frequencies, distances, output: Path | None, *, component: str,

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from railvib import __version__
 from railvib.cli import app
 from railvib.io import read_results, read_summary_csv
 
@@ -44,6 +45,8 @@ def test_every_output_is_written(default_run):
     page = (output / "report.html").read_text()
     assert page.count("data:image/png;base64,") == len(figures) and "Indicators" in page
     assert "as Fig. 6 of the method paper" in page
+    # the header names the version and conventions as a report rebuilt from results.nc does
+    assert f"railvib {__version__}; conventions: exp(+i omega t)" in page
     rows = read_summary_csv(output / "summary.csv")
     assert {row["receiver"] for row in rows} == {"2 m", "4 m", "8 m", "16 m", "32 m"}
 

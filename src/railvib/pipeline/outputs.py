@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from railvib._version import __version__
+from railvib.io.results import CONVENTIONS
 from railvib.scenario import Scenario
 
 
@@ -24,6 +26,10 @@ def write_outputs(scenario: Scenario, dataset, output_directory: str | Path, *,
     if rows:
         write_summary_csv(rows, directory / "summary.csv")
     if scenario.output.report or scenario.output.figures:
-        build_report(dataset.assign_attrs(scenario=scenario.to_json()), directory,
+        # the attributes results.nc carries, so the report's header reads as when it is rebuilt
+        # from the file (railvib report)
+        build_report(dataset.assign_attrs(scenario=scenario.to_json(),
+                                          railvib_version=__version__,
+                                          railvib_conventions=CONVENTIONS), directory,
                      figures=scenario.output.figures)
     return path

@@ -100,3 +100,17 @@ def test_bessel_functions_of_complex_argument_match_scipy():
     # the same expansions in real arithmetic
     assert np.all(np.abs(real[:, 0] - sp.j0(x)) <= 1e-11 / np.sqrt(np.maximum(x, 1.0)))
     assert np.all(np.abs(real[:, 1] - sp.j1(x)) <= 1e-11 / np.sqrt(np.maximum(x, 1.0)))
+
+
+def test_a_higher_mode_is_found_just_above_its_cut_off():
+    """A mode is born at the shear velocity of the halfspace: 0.01 Hz above its cut-off it is
+    2.5 mm/s below it, past the last sample of a uniform velocity grid (3.7e-4 of the range
+    short of it), so the grid closes in on that velocity geometrically."""
+    layers = (Layer(5.0, 150.0, 300.0, 1800.0), Layer(np.inf, 300.0, 600.0, 2000.0))
+    ours = rayleigh_dispersion(SoilProfile(layers), [22.16], n_modes=3)[2, 0]
+    # disba at this one frequency, with a root-search step (1e-6 km/s) below that 2.5 mm/s;
+    # over several frequencies its mode tracking returns the mode below instead
+    ref = disba_phase_velocities(layers, np.array([22.16]), 3, dc=1e-6)[2, 0]
+    assert 299.99 < ours < 300.0
+    # disba refines its roots to ~1e-7 km/s = 1e-4 m/s: 2e-6 relative
+    assert ours == pytest.approx(ref, rel=2e-6, abs=0)

@@ -8,7 +8,8 @@ determinant vanishes exactly at the phase velocities c of the free Rayleigh mode
 Method: the layers are split into sub-layers thinner than 0.45 shear wavelengths at the highest
 frequency, so that no sub-layer has a clamped-face resonance and the determinant has no poles
 (see :func:`_without_layer_resonances`); the determinant is sampled on a grid of phase
-velocities between 0.5 min C_s and C_{s,hs} for every frequency (one compiled call), each sign
+velocities between 0.5 min C_s and C_{s,hs} for every frequency (one compiled call; the last
+samples close in on C_{s,hs} geometrically, where a higher mode starts at its cut-off), each sign
 change is refined by vectorised bisection, and a sign change is kept only if the determinant is
 small there (a safeguard against poles). Mode m is the (m+1)-th root in increasing c.
 
@@ -34,6 +35,9 @@ __all__ = ["rayleigh_dispersion"]
 
 _N_VELOCITY = 1200
 _N_BISECTION = 48
+_APPROACH, _N_APPROACH = 0.1, 10
+"""Extra velocity samples below C_s of the halfspace: its distance from the last uniform
+sample, times 0.1, 0.01, ... (ten of them, down to 1e-10 of that distance)."""
 
 
 def rayleigh_dispersion(soil: SoilProfile, frequency, n_modes: int = 1) -> np.ndarray:
@@ -73,6 +77,9 @@ def rayleigh_dispersion(soil: SoilProfile, frequency, n_modes: int = 1) -> np.nd
     u = (np.arange(_N_VELOCITY) + 0.5 + 0.1 * (np.sqrt(2.0) - 1.0)) / _N_VELOCITY
     c_low, c_high = 0.5 * cs.min(), cs[-1]
     c = c_low + (c_high - c_low) * u
+    # a higher mode is born at the halfspace shear velocity: samples closing in on it
+    # geometrically find a mode just above its cut-off (the uniform grid stops 3.7e-4 short)
+    c = np.concatenate([c, c_high - (c_high - c[-1]) * _APPROACH ** np.arange(1, _N_APPROACH + 1)])
     det = _determinant(profile, omega[:, None], c[None, :])
     change = np.signbit(det[:, :-1]) != np.signbit(det[:, 1:])
     i_freq, i_c = np.nonzero(change)

@@ -173,10 +173,10 @@ def layer_on_halfspace_flexibility(omega, thickness, *, modulus_layer, density_l
 
 # --- Rayleigh dispersion of a layered halfspace: disba (Dunkin), an independent code ----------
 
-def disba_phase_velocities(layers, frequency, n_modes):
+def disba_phase_velocities(layers, frequency, n_modes, *, dc=1e-4):
     """Phase velocities [m/s], shape (n_modes, n_frequency), from disba (Dunkin), NaN where
     disba finds no mode. disba works in km, km/s, g/cm³ and increasing periods; its root
-    search step dc = 1e-4 km/s separates the close modes of these profiles."""
+    search step `dc` [km/s] (1e-4 by default) separates the close modes of these profiles."""
     from disba import PhaseDispersion
 
     thickness = np.array([l.thickness if np.isfinite(l.thickness) else 0.0 for l in layers])
@@ -184,7 +184,7 @@ def disba_phase_velocities(layers, frequency, n_modes):
                             np.array([l.compression_wave_velocity for l in layers]) / 1e3,
                             np.array([l.shear_wave_velocity for l in layers]) / 1e3,
                             np.array([l.density for l in layers]) / 1e3,
-                            algorithm="dunkin", dc=1e-4)
+                            algorithm="dunkin", dc=dc)
     out = np.full((n_modes, frequency.size), np.nan)
     for mode in range(n_modes):
         result = model(np.sort(1.0 / frequency), mode=mode, wave="rayleigh")

@@ -13,9 +13,14 @@ import numpy as np
 import xarray as xr
 
 from railvib.cache import cached
-from railvib.errors import NotImplementedStepError
 from railvib.pipeline.models import Models
-from railvib.track import FIT_FREQUENCIES, Foundation, fit_foundation, lysmer_foundation
+from railvib.track import (
+    FIT_FREQUENCIES,
+    Foundation,
+    OneRailTrack,
+    fit_foundation,
+    lysmer_foundation,
+)
 
 FIT_FIELDS = {"mass": "kg", "stiffness": "N/m", "damping": "N s/m",
               "coupling_stiffness": "N/m", "coupling_damping": "N s/m", "fitting_error": "1"}
@@ -25,12 +30,7 @@ FIT_FIELDS = {"mass": "kg", "stiffness": "N/m", "damping": "N s/m",
 def track_foundation(models: Models) -> Foundation:
     """The foundation of the time-domain track: the scenario's, or the one fitted to the site
     (module docstring)."""
-    from railvib.track_soil import BallastedTrack
-
-    if not isinstance(models.track, BallastedTrack):
-        raise NotImplementedStepError("vehicle/track interaction on slab or embedded track "
-                                      "(only ballasted track is built in the time domain)",
-                                      "issue 6")
+    OneRailTrack.from_track(models.track)     # refuses, before a fit, a track not built yet
     if models.foundation is not None:
         return models.foundation
     return site_foundation(models.track, models.soil)
@@ -54,7 +54,7 @@ def site_foundation(track, soil, *, frequency=FIT_FREQUENCIES, cache=None) -> Fo
                    {"units": unit, "long_name": f"fitted foundation {name.replace('_', ' ')}"})
             for name, unit in FIT_FIELDS.items()})
 
-    stored = cached("foundation_fit", {"track": track, "soil": list(soil.layers),
-                                       "frequency": frequency}, fit, cache=cache)
+    stored = cached("foundation_fit", {"track": track, "soil": soil, "frequency": frequency}, fit,
+                    cache=cache)
     return Foundation(**{name: float(stored[name].values) for name in FIT_FIELDS},
                       source="fitted")

@@ -9,8 +9,6 @@ vehicle reuses them. The kernels of :mod:`railvib.track_soil` compute; caching h
 
 from __future__ import annotations
 
-from dataclasses import asdict
-
 import numpy as np
 import xarray as xr
 
@@ -35,11 +33,6 @@ def mobility_frequencies(scenario: Scenario) -> np.ndarray:
     return np.arange(step, scenario.analysis.frequency_max + step / 2, step)
 
 
-def site_inputs(track, soil) -> dict:
-    """The cache-key inputs of a track on a soil (both frozen dataclasses)."""
-    return {"track": {"type": type(track).__name__, **asdict(track)}, "soil": asdict(soil)}
-
-
 def transfer_mobilities(track, soil, frequency, receivers, *, load: str = "both_rails",
                         tolerance: float = 1e-3, n_element: int | None = None,
                         cache=None) -> xr.Dataset:
@@ -50,7 +43,7 @@ def transfer_mobilities(track, soil, frequency, receivers, *, load: str = "both_
 
     frequency = np.atleast_1d(np.asarray(frequency, dtype=float))
     receivers = np.atleast_2d(np.asarray(receivers, dtype=float))
-    inputs = {**site_inputs(track, soil), "frequency": frequency, "receivers": receivers,
+    inputs = {"track": track, "soil": soil, "frequency": frequency, "receivers": receivers,
               "load": load, "tolerance": float(tolerance), "n_element": n_element}
     return cached("track_soil_mobility", inputs, lambda: transfer_mobility_dataset(
         track, soil, frequency, receivers, load=load, tolerance=tolerance,
@@ -73,7 +66,7 @@ def compute_wavenumber_mobilities(scenario: Scenario, models: Models) -> xr.Data
     frequency = mobility_frequencies(scenario)
     points = np.array([[r.x, r.z] for r in scenario.receivers], dtype=float)
     period = scenario.analysis.moving_period_length
-    inputs = {**site_inputs(models.track, models.soil), "frequency": frequency,
+    inputs = {"track": models.track, "soil": models.soil, "frequency": frequency,
               "receivers": points, "moving_period_length": float(period)}
     return cached("track_soil_mobility_wavenumber", inputs, lambda: wavenumber_mobilities(
         models.track, models.soil, frequency, points, period_length=period))

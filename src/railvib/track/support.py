@@ -105,8 +105,9 @@ class OneRailTrack:
         if isinstance(track, OneRailTrack):
             return track
         if isinstance(track, SlabTrack):
-            raise NotImplementedStepError("slab and embedded track in the time-domain "
-                                          "vehicle/track model (ballasted only)", "issue 6")
+            raise NotImplementedStepError("vehicle/track interaction on slab or embedded track "
+                                          "(only ballasted track is built in the time domain)",
+                                          "issue 15")
         if not isinstance(track, BallastedTrack):
             raise InputError("track", type(track).__name__, "a BallastedTrack (the time-domain "
                              "model builds one rail's share of it)")

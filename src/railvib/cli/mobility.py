@@ -64,13 +64,14 @@ DEFAULT_DISTANCES = "1,2,4,8,16,32"
 def _track_distances(track, distance: str | None) -> np.ndarray:
     """Receiver distances [m] from the track centre line: `distance`, each at least
     MIN_CLEARANCE outside the footprint, or the defaults beyond the footprint's edge."""
-    from railvib.track_soil.sections import MIN_CLEARANCE
+    from railvib.track_soil.sections import MIN_CLEARANCE, receiver_clearance
 
     half = 0.5 * track.footprint_width
     if distance is None:
         return half + parse_values(DEFAULT_DISTANCES, field="--distance", unit="m")
     distances = parse_values(distance, field="--distance", unit="m")
-    inside = np.abs(distances) < half + MIN_CLEARANCE
+    surface = np.column_stack([distances, np.zeros((distances.size, 2))])
+    inside = receiver_clearance(surface, half) < MIN_CLEARANCE
     if np.any(inside):
         raise InputError("--distance", float(distances[inside][0]),
                          f"must be at least {MIN_CLEARANCE:g} m outside the footprint of the "

@@ -18,7 +18,6 @@ OUTPUT_OVERSAMPLING = 20
 1.2 % of the true peak (1 - cos(pi / 20))."""
 
 
-
 def output_sampling(scenario: Scenario, simulation_time_step: float) -> tuple[int, int]:
     """``(up, down)`` resampling factors from the simulation's rate to the output rate, which is
     about OUTPUT_OVERSAMPLING x frequency_max (exact when the ratio is rational)."""

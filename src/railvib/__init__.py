@@ -6,7 +6,8 @@ The public API, imported on first use (so ``import railvib`` stays fast):
 - the pipeline: :func:`run_scenario` (what ``railvib run`` does);
 - soil: :class:`Layer`, :class:`SoilProfile`, :func:`point_mobility`,
   :func:`rayleigh_dispersion`;
-- track/soil: :class:`BallastedTrack`, :class:`SlabTrack`, :func:`track_receptance`,
+- track/soil: :class:`BallastedTrack`, :class:`SlabTrack`, :class:`FloatingSlabTrack`,
+  :func:`track_receptance`,
   :func:`transfer_mobility`;
 - vehicle and dynamics: :func:`vehicle_preset`, :func:`simulate`;
 - errors: :class:`InputError`.
@@ -33,6 +34,7 @@ _EXPORTS = {
     "rayleigh_dispersion": ("railvib.soil", "rayleigh_dispersion"),
     "BallastedTrack": ("railvib.track_soil", "BallastedTrack"),
     "SlabTrack": ("railvib.track_soil", "SlabTrack"),
+    "FloatingSlabTrack": ("railvib.track_soil", "FloatingSlabTrack"),
     "track_receptance": ("railvib.track_soil", "track_receptance"),
     "transfer_mobility": ("railvib.track_soil", "transfer_mobility"),
     "vehicle_preset": ("railvib.vehicle", "preset"),

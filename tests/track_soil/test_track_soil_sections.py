@@ -8,7 +8,7 @@ import pytest
 
 from railvib.errors import InputError
 from railvib.scenario import preset_names, preset_values
-from railvib.track_soil import BallastedTrack, SlabTrack, track_from_values
+from railvib.track_soil import TRACK_TYPES, track_from_values
 
 
 def _ballasted(**overrides):
@@ -21,15 +21,20 @@ def _ballasted(**overrides):
 def test_every_track_preset_builds(name):
     track = track_from_values(preset_values("track", name))
     kind = preset_values("track", name)["type"]
-    assert isinstance(track, BallastedTrack if kind == "ballasted" else SlabTrack)
+    assert type(track) is TRACK_TYPES[kind]
     assert track.footprint_width > track.gauge
 
 
 def test_field_names_are_those_of_the_scenario_schema():
-    from railvib.scenario.track import BallastedTrackSection, SlabTrackSection
+    import typing
+
+    from railvib.scenario.track import TrackSection
 
     ignored = {"preset", "description", "type", "foundation"}
-    for section, cls in ((BallastedTrackSection, BallastedTrack), (SlabTrackSection, SlabTrack)):
+    sections = typing.get_args(typing.get_args(TrackSection)[0])
+    assert {s.model_fields["type"].annotation.__args__[0] for s in sections} == set(TRACK_TYPES)
+    for section in sections:
+        cls = TRACK_TYPES[section.model_fields["type"].annotation.__args__[0]]
         schema = set(section.model_fields) - ignored
         assert schema == {f.name for f in dataclasses.fields(cls)}
 

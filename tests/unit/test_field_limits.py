@@ -41,10 +41,15 @@ from railvib.scenario.defects import DEFECT_TYPES
 from railvib.scenario.messages import input_error
 from railvib.scenario.receivers import ReceiverSection
 from railvib.scenario.soil import LayerSection
-from railvib.scenario.track import BallastedTrackSection, FoundationSection, SlabTrackSection
+from railvib.scenario.track import (
+    BallastedTrackSection,
+    FloatingSlabTrackSection,
+    FoundationSection,
+    SlabTrackSection,
+)
 from railvib.soil.layers import POISSON_RATIO, Layer, SoilProfile, compression_wave_velocity, discretize
 from railvib.track.support import Foundation
-from railvib.track_soil.sections import BallastedTrack, SlabTrack, track_from_values
+from railvib.track_soil.sections import BallastedTrack, FloatingSlabTrack, SlabTrack, track_from_values
 
 STEP = 1e-9
 """Relative distance of a probe from its bound (module docstring)."""
@@ -80,6 +85,8 @@ CASES = [
          preset_values("track", "ballasted_tram_54e1"), track_from_values),
     Case("slab track", SlabTrackSection, declared_quantities(SlabTrack),
          preset_values("track", "embedded_tram_grooved"), track_from_values),
+    Case("floating slab track", FloatingSlabTrackSection, declared_quantities(FloatingSlabTrack),
+         preset_values("track", "floating_slab_tram"), track_from_values),
     Case("soil layer", LayerSection, declared_quantities(Layer), LAYER, lambda v: Layer(**v)),
     Case("soil layer by Poisson's ratio", LayerSection, {"poisson_ratio": POISSON_RATIO},
          {"shear_wave_velocity": 150.0, "poisson_ratio": 0.25, "density": 1800.0},
@@ -104,6 +111,10 @@ PARTNERS = {
 DOMINATED = {
     ("ballasted track", "sleeper_length", "gt"),    # > gauge > 0.5 m
     ("slab track", "slab_width", "gt"),              # > gauge > 0.5 m
+    ("floating slab track", "slab_width", "gt"),     # > gauge > 0.5 m
+    ("floating slab track", "resilient_layer_stiffness", "ge"),  # 0: bearings needed instead
+    *(("floating slab track", f"base_slab_{name}", "ge")         # 0 with the others given
+      for name in ("bending_stiffness", "mass_per_length", "width")),
     ("soil layer", "compression_wave_velocity", "gt"),   # > 1.155 shear_wave_velocity
     ("defect roughness", "wavelength_max", "gt"),    # > wavelength_min > 0
 }
@@ -270,6 +281,13 @@ RULES = [  # (case, values, the field the rule names, its value at the rule's ed
     ("ballasted track", {}, "sleeper_length", 1.435),          # > gauge
     ("ballasted track", {}, "sleeper_width", 0.75),            # < sleeper_spacing
     ("slab track", {}, "slab_width", 1.435),                   # > gauge
+    ("floating slab track", {}, "slab_width", 1.435),          # > gauge
+    ("floating slab track", {}, "base_slab_width", 2.6),       # >= slab_width
+    ("floating slab track", {"bearing_stiffness": 5e6}, "resilient_layer_stiffness",
+     REFUSED),                                                 # a mat or bearings, not both
+    ("floating slab track", {"base_slab_width": 0.0}, "base_slab_width", REFUSED),  # all or none
+    ("ballasted track", {"under_sleeper_pad_damping": 1e3}, "under_sleeper_pad_damping",
+     REFUSED),                                                 # damping needs a stiffness
     ("soil layer", {}, "compression_wave_velocity", math.sqrt(4 / 3) * 150.0),  # ν > -1
     ("defect roughness", {}, "wavelength_max", 0.01),          # > wavelength_min
     ("defect wheel_flat", {"length": 0.05, "depth": 0.001}, "length", REFUSED),  # exactly one

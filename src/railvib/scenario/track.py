@@ -15,7 +15,12 @@ from pydantic import Field, model_validator
 from railvib.errors import InputError
 from railvib.scenario.fields import Section, declared
 from railvib.track.support import Foundation
-from railvib.track_soil.sections import BallastedTrack, SlabTrack, track_from_values
+from railvib.track_soil.sections import (
+    BallastedTrack,
+    FloatingSlabTrack,
+    SlabTrack,
+    track_from_values,
+)
 
 
 class FoundationSection(Section):
@@ -80,6 +85,10 @@ class BallastedTrackSection(_RailFields):
     ballast_damping: float = declared(BallastedTrack, "ballast_damping")
     ballast_mass: float = declared(BallastedTrack, "ballast_mass")
     ballast_width: float = declared(BallastedTrack, "ballast_width")
+    under_sleeper_pad_stiffness: float = declared(BallastedTrack, "under_sleeper_pad_stiffness")
+    under_sleeper_pad_damping: float = declared(BallastedTrack, "under_sleeper_pad_damping")
+    ballast_mat_stiffness: float = declared(BallastedTrack, "ballast_mat_stiffness")
+    ballast_mat_damping: float = declared(BallastedTrack, "ballast_mat_damping")
 
 
 class SlabTrackSection(_RailFields):
@@ -94,4 +103,27 @@ class SlabTrackSection(_RailFields):
     slab_width: float = declared(SlabTrack, "slab_width")
 
 
-TrackSection = Annotated[BallastedTrackSection | SlabTrackSection, Field(discriminator="type")]
+class FloatingSlabTrackSection(_RailFields):
+    """Rails on fastenings on a floating slab, on a resilient mat or discrete bearings, on a base
+    slab or directly on the soil."""
+
+    type: Literal["floating_slab"] = Field(description="track type")
+    fastening_spacing: float = declared(FloatingSlabTrack, "fastening_spacing")
+    slab_bending_stiffness: float = declared(FloatingSlabTrack, "slab_bending_stiffness")
+    slab_mass_per_length: float = declared(FloatingSlabTrack, "slab_mass_per_length")
+    slab_loss_factor: float = declared(FloatingSlabTrack, "slab_loss_factor")
+    slab_width: float = declared(FloatingSlabTrack, "slab_width")
+    resilient_layer_stiffness: float = declared(FloatingSlabTrack, "resilient_layer_stiffness")
+    resilient_layer_damping: float = declared(FloatingSlabTrack, "resilient_layer_damping")
+    bearing_stiffness: float = declared(FloatingSlabTrack, "bearing_stiffness")
+    bearing_damping: float = declared(FloatingSlabTrack, "bearing_damping")
+    bearing_spacing: float = declared(FloatingSlabTrack, "bearing_spacing")
+    bearings_per_row: int = declared(FloatingSlabTrack, "bearings_per_row")
+    base_slab_bending_stiffness: float = declared(FloatingSlabTrack, "base_slab_bending_stiffness")
+    base_slab_mass_per_length: float = declared(FloatingSlabTrack, "base_slab_mass_per_length")
+    base_slab_loss_factor: float = declared(FloatingSlabTrack, "base_slab_loss_factor")
+    base_slab_width: float = declared(FloatingSlabTrack, "base_slab_width")
+
+
+TrackSection = Annotated[BallastedTrackSection | SlabTrackSection | FloatingSlabTrackSection,
+                         Field(discriminator="type")]

@@ -33,7 +33,18 @@ m_b     ballast_mass                participating ballast mass per sleeper      
 EI_s    slab_bending_stiffness      bending stiffness of the slab               N m^2
 m_sl    slab_mass_per_length        slab mass per metre                         kg/m
 η_s     slab_loss_factor            hysteretic loss factor of the slab          -
+k_usp   under_sleeper_pad_stiffness under-sleeper pads of one sleeper (0: none)  N/m
+c_usp   under_sleeper_pad_damping   under-sleeper pad damping                   N s/m
+k_m     ballast_mat_stiffness       ballast mat bedding modulus (0: none)       N/m^3
+c_m     ballast_mat_damping         ballast mat damping per m^2                 N s/m^3
+k_l     resilient_layer_stiffness   floating slab mat bedding modulus           N/m^3
+k_be    bearing_stiffness           one floating slab bearing                   N/m
+s_be    bearing_spacing             distance between rows of bearings           m
+EI_bs   base_slab_bending_stiffness base slab under a floating slab (0: none)   N m^2
 ======  ==========================  ==========================================  ========
+
+Optional elements (under-sleeper pads, ballast mats, a base slab) are absent at 0, their
+default, so a track file written before they existed means the same track.
 """
 
 from __future__ import annotations
@@ -45,9 +56,10 @@ from typing import Any
 import numpy as np
 
 from railvib.errors import InputError
-from railvib.quantities import check_quantities, quantity
+from railvib.quantities import check_quantities, quantity, quantity_of
 
-__all__ = ["MIN_CLEARANCE", "BallastedTrack", "SlabTrack", "receiver_clearance", "track_from_values"]
+__all__ = ["MIN_CLEARANCE", "TRACK_TYPES", "BallastedTrack", "FloatingSlabTrack", "SlabTrack",
+           "receiver_clearance", "track_from_values"]
 
 MIN_CLEARANCE = 0.1
 """Smallest distance [m] of a receiver from the footprint (horizontally or in depth): the
@@ -107,9 +119,23 @@ class BallastedTrack(_Rails):
     ballast_mass: float = quantity(0.0, unit="kg", ge=0, description="participating ballast mass per sleeper")
     ballast_width: float = quantity(
         unit="m", gt=0, description="width 2b of the ballast footprint on the soil")
+    under_sleeper_pad_stiffness: float = quantity(
+        0.0, unit="N/m", ge=0,
+        description="stiffness of the under-sleeper pads of one whole sleeper, in series between "
+                    "sleeper and ballast (0: no pad)")
+    under_sleeper_pad_damping: float = quantity(
+        0.0, unit="N s/m", ge=0, description="damping of the under-sleeper pads of one whole sleeper")
+    ballast_mat_stiffness: float = quantity(
+        0.0, unit="N/m^3", ge=0,
+        description="bedding modulus of a ballast mat under the ballast, per square metre of mat "
+                    "over the footprint width (0: no mat)")
+    ballast_mat_damping: float = quantity(
+        0.0, unit="N s/m^3", ge=0, description="damping of the ballast mat per square metre")
 
     def __post_init__(self) -> None:
         check_quantities(self)
+        _damping_needs_stiffness(self, "under_sleeper_pad")
+        _damping_needs_stiffness(self, "ballast_mat")
         if self.sleeper_length <= self.gauge:
             raise InputError("sleeper_length", self.sleeper_length,
                              f"must be > gauge = {self.gauge:g} m (the rails sit on the sleeper)",
@@ -157,6 +183,36 @@ class BallastedTrack(_Rails):
     def footprint_width(self) -> float:
         """Width 2b of the track on the soil [m] (the ballast footprint, at least the sleeper)."""
         return max(self.ballast_width, self.sleeper_length)
+
+    @property
+    def has_under_sleeper_pad(self) -> bool:
+        """Whether an under-sleeper pad sits between sleeper and ballast."""
+        return self.under_sleeper_pad_stiffness > 0
+
+    @property
+    def has_ballast_mat(self) -> bool:
+        """Whether a ballast mat sits between the ballast and the soil."""
+        return self.ballast_mat_stiffness > 0
+
+    @property
+    def under_sleeper_pad_stiffness_per_length(self) -> float:
+        """Smeared under-sleeper pad stiffness, k_usp / d [N/m^2]."""
+        return self.under_sleeper_pad_stiffness / self.sleeper_spacing
+
+    @property
+    def under_sleeper_pad_damping_per_length(self) -> float:
+        """Smeared under-sleeper pad damping, c_usp / d [N s/m^2]."""
+        return self.under_sleeper_pad_damping / self.sleeper_spacing
+
+    @property
+    def ballast_mat_stiffness_per_length(self) -> float:
+        """Ballast mat stiffness per metre of track over the footprint, k_m 2b [N/m^2]."""
+        return self.ballast_mat_stiffness * self.footprint_width
+
+    @property
+    def ballast_mat_damping_per_length(self) -> float:
+        """Ballast mat damping per metre of track over the footprint, c_m 2b [N s/m^2]."""
+        return self.ballast_mat_damping * self.footprint_width
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -207,6 +263,140 @@ class SlabTrack(_Rails):
         return self.slab_width
 
 
+@dataclass(frozen=True, kw_only=True)
+class FloatingSlabTrack(_Rails):
+    """Two rails on fastenings on a floating slab, on a resilient layer, on a base slab or
+    directly on the soil.
+
+    The floating slab and the base slab are Euler–Bernoulli beams along the track, rigid across
+    it (vertical motion and rocking, rocking inertia m w^2 / 12), like the slab of
+    :class:`SlabTrack`. The resilient layer is either a continuous mat (``resilient_layer_*``,
+    per square metre of slab underside over ``slab_width``) or discrete bearings
+    (``bearing_*``: per bearing, ``bearings_per_row`` bearings every ``bearing_spacing`` m),
+    smeared along the track in both models; give one of the two. Its rocking stiffness is that
+    of a layer spread evenly across the slab width, k̄ w_sl^2 / 12 (an assumption for bearings,
+    whose lateral positions are not given). ``base_slab_*`` = 0 (the default): the resilient
+    layer rests on the soil over the slab width. Keyword-only parameters in SI units.
+    """
+
+    fastening_spacing: float = quantity(
+        unit="m", gt=0, lt=2.0, description="distance between rail fastenings on the floating slab")
+    slab_bending_stiffness: float = quantity(
+        unit="N m^2", gt=0, description="bending stiffness of the floating slab")
+    slab_mass_per_length: float = quantity(
+        unit="kg/m", gt=0, description="mass of the floating slab per metre")
+    slab_loss_factor: float = quantity(
+        0.02, unit="-", ge=0, lt=1, description="loss factor of the floating slab")
+    slab_width: float = quantity(unit="m", gt=0, description="width of the floating slab")
+    resilient_layer_stiffness: float = quantity(
+        0.0, unit="N/m^3", ge=0,
+        description="bedding modulus of a continuous resilient mat under the floating slab, per "
+                    "square metre (0: the slab is on bearings)")
+    resilient_layer_damping: float = quantity(
+        0.0, unit="N s/m^3", ge=0, description="damping of the resilient mat per square metre")
+    bearing_stiffness: float = quantity(
+        0.0, unit="N/m", ge=0, description="stiffness of one discrete bearing (0: the slab is on a mat)")
+    bearing_damping: float = quantity(0.0, unit="N s/m", ge=0, description="damping of one discrete bearing")
+    bearing_spacing: float = quantity(
+        1.0, unit="m", gt=0, lt=10.0, description="distance along the track between rows of bearings")
+    bearings_per_row: int = quantity(
+        2, unit="-", ge=1, le=20, integer=True, description="number of bearings in a row across the slab")
+    base_slab_bending_stiffness: float = quantity(
+        0.0, unit="N m^2", ge=0,
+        description="bending stiffness of the base slab under the resilient layer (0: no base slab, "
+                    "the layer rests on the soil)")
+    base_slab_mass_per_length: float = quantity(
+        0.0, unit="kg/m", ge=0, description="mass of the base slab per metre (0: no base slab)")
+    base_slab_loss_factor: float = quantity(
+        0.02, unit="-", ge=0, lt=1, description="loss factor of the base slab")
+    base_slab_width: float = quantity(
+        0.0, unit="m", ge=0, description="width of the base slab on the soil (0: no base slab)")
+
+    def __post_init__(self) -> None:
+        check_quantities(self)
+        if self.slab_width <= self.gauge:
+            raise InputError("slab_width", self.slab_width,
+                             f"must be > gauge = {self.gauge:g} m (the rails sit on the slab)",
+                             unit="m")
+        mat, bearings = self.resilient_layer_stiffness > 0, self.bearing_stiffness > 0
+        if mat == bearings:
+            raise InputError("resilient_layer_stiffness", self.resilient_layer_stiffness,
+                             "give the resilient layer either as a mat (resilient_layer_stiffness "
+                             "> 0) or as bearings (bearing_stiffness > 0), not both and not "
+                             "neither", unit="N/m^3")
+        _damping_needs_stiffness(self, "resilient_layer")
+        _damping_needs_stiffness(self, "bearing")
+        base = (self.base_slab_bending_stiffness, self.base_slab_mass_per_length,
+                self.base_slab_width)
+        if any(v > 0 for v in base) and not all(v > 0 for v in base):
+            missing = next(name for name, v in zip(
+                ("base_slab_bending_stiffness", "base_slab_mass_per_length", "base_slab_width"),
+                base, strict=True) if v <= 0)
+            raise InputError(missing, getattr(self, missing),
+                             "> 0 when the base slab is given (all three of base_slab_bending_"
+                             "stiffness, base_slab_mass_per_length, base_slab_width, or none)")
+        if self.has_base_slab and self.base_slab_width < self.slab_width:
+            raise InputError("base_slab_width", self.base_slab_width,
+                             f"must be >= slab_width = {self.slab_width:g} m (the floating slab "
+                             "rests on it)", unit="m")
+
+    @property
+    def has_base_slab(self) -> bool:
+        """Whether a base slab carries the resilient layer (otherwise the soil does)."""
+        return self.base_slab_width > 0
+
+    @property
+    def pad_stiffness_per_length(self) -> float:
+        """Smeared pad stiffness under one rail, k_p / d [N/m^2]."""
+        return self.pad_stiffness / self.fastening_spacing
+
+    @property
+    def pad_damping_per_length(self) -> float:
+        """Smeared pad damping under one rail, c_p / d [N s/m^2]."""
+        return self.pad_damping / self.fastening_spacing
+
+    @property
+    def resilient_stiffness_per_length(self) -> float:
+        """Resilient layer stiffness per metre of track, k_l w_sl or n k_bearing / s [N/m^2]."""
+        if self.bearing_stiffness > 0:
+            return self.bearings_per_row * self.bearing_stiffness / self.bearing_spacing
+        return self.resilient_layer_stiffness * self.slab_width
+
+    @property
+    def resilient_damping_per_length(self) -> float:
+        """Resilient layer damping per metre of track [N s/m^2]."""
+        if self.bearing_stiffness > 0:
+            return self.bearings_per_row * self.bearing_damping / self.bearing_spacing
+        return self.resilient_layer_damping * self.slab_width
+
+    @property
+    def slab_inertia_per_length(self) -> float:
+        """Rocking inertia of the floating slab per metre, m_sl w_sl^2 / 12 [kg m^2/m]."""
+        return self.slab_mass_per_length * self.slab_width**2 / 12.0
+
+    @property
+    def base_slab_inertia_per_length(self) -> float:
+        """Rocking inertia of the base slab per metre, m_bs w_bs^2 / 12 [kg m^2/m]."""
+        return self.base_slab_mass_per_length * self.base_slab_width**2 / 12.0
+
+    @property
+    def footprint_width(self) -> float:
+        """Width 2b of the track on the soil [m]: the base slab, or the floating slab's layer."""
+        return self.base_slab_width if self.has_base_slab else self.slab_width
+
+
+def _damping_needs_stiffness(track, prefix: str) -> None:
+    """A damping of an optional element (``PREFIX_damping``) needs its stiffness."""
+    if getattr(track, f"{prefix}_damping") > 0 and getattr(track, f"{prefix}_stiffness") == 0:
+        raise InputError(f"{prefix}_damping", getattr(track, f"{prefix}_damping"),
+                         f"0 when {prefix}_stiffness is 0 (the element is absent)",
+                         unit=quantity_of(track, f"{prefix}_damping").unit)
+
+
+TRACK_TYPES = {"ballasted": BallastedTrack, "slab": SlabTrack, "floating_slab": FloatingSlabTrack}
+"""The track cross-section classes by the scenario's ``type``."""
+
+
 def receiver_clearance(r, half_width) -> np.ndarray:
     """Distance [m] of each receiver (rows of x, y, z) outside the footprint |x| <= half_width
     [m] at the surface, or its depth below it: the length over which the evanescent field
@@ -215,18 +405,17 @@ def receiver_clearance(r, half_width) -> np.ndarray:
     return np.maximum(np.abs(r[:, 0]) - half_width, r[:, 2])
 
 
-def track_from_values(values: Mapping[str, Any]) -> BallastedTrack | SlabTrack:
+def track_from_values(values: Mapping[str, Any]) -> BallastedTrack | SlabTrack | FloatingSlabTrack:
     """A track from scenario values (``[track]`` table or a preset's ``[values]``).
 
-    ``type`` ("ballasted" or "slab") picks the class; ``preset``, ``description`` and
+    ``type`` (a key of :data:`TRACK_TYPES`) picks the class; ``preset``, ``description`` and
     ``foundation`` are ignored (they are not physics of the 2.5D model); any other unknown key
     is an :class:`~railvib.errors.InputError`.
     """
     kind = values.get("type", "ballasted")
-    classes = {"ballasted": BallastedTrack, "slab": SlabTrack}
-    if kind not in classes:
-        raise InputError("track.type", kind, "one of: ballasted, slab")
-    cls = classes[kind]
+    if kind not in TRACK_TYPES:
+        raise InputError("track.type", kind, "one of: " + ", ".join(TRACK_TYPES))
+    cls = TRACK_TYPES[kind]
     names = {f.name for f in fields(cls)}
     args = {k: v for k, v in values.items() if k not in _NOT_PHYSICS}
     unknown = sorted(set(args) - names)

@@ -168,17 +168,18 @@ class Solver(NamedTuple):
 class Outputs(NamedTuple):
     """What the loop records, column ``n`` at time ``n dt`` (column 0: the start)."""
 
-    record_dofs: np.ndarray          # (n_record, 3) int64: rail w, sleeper, foundation
-    record_coefficients: np.ndarray  # (n_record, 6): k_p, d_p, k_b, d_b, k_f, d_f
+    record_dofs: np.ndarray          # (n_record, 3, n_term, 2) int64: dofs a, b of each term
+    record_coefficients: np.ndarray  # (n_record, 3, n_term, 3): k, c, m of each term
     force: np.ndarray                # (n_w, n_step + 1) F [N]
     wheel: np.ndarray                # (n_w, n_step + 1) wheel at the contact, z down [m]
     rail: np.ndarray                 # (n_w, n_step + 1) rail at the contact, z down [m]
     irregularity: np.ndarray         # (n_w, n_step + 1) r [m]
     iterations: np.ndarray           # (n_step + 1,) int64, Newton iterations
-    records: np.ndarray              # (n_record, 3, n_step + 1) pad, ballast, base force [N]
+    records: np.ndarray              # (n_record, 3, n_step + 1) pad, support, base force [N]
 
 
 _F1, _F2, _F3 = types.float64[::1], types.float64[:, ::1], types.float64[:, :, ::1]
+_F4, _I4 = types.float64[:, :, :, ::1], types.int64[:, :, :, ::1]
 _I1, _I2, _F, _I = types.int64[::1], types.int64[:, ::1], types.float64, types.int64
 MASS_AND_FORCE = types.FunctionType(types.void(_F1, _F1, _F1, _F1, _F1, _F2, _F1))
 WHEEL_CONTACT = types.FunctionType(types.void(_F1, _F1, _F1, _F1, _F1, _F2))
@@ -196,7 +197,7 @@ SIGNATURE = types.int64(
     named_tuple_type(ContactArrays, hertz=_F1, irregularity=_F2, grid_start=_F,
                      grid_spacing=_F, wheel_start=_F1, speed=_F, force=_F1),
     named_tuple_type(Solver, dt=_F, n_step=_I, tolerance=_F, max_iterations=_I),
-    named_tuple_type(Outputs, record_dofs=_I2, record_coefficients=_F2, force=_F2, wheel=_F2,
+    named_tuple_type(Outputs, record_dofs=_I4, record_coefficients=_F4, force=_F2, wheel=_F2,
                      rail=_F2, irregularity=_F2, iterations=_I1, records=_F3))
 """Explicit signature of :func:`integrate`: with the vehicle functions typed as first-class
 functions, numba caches the compiled loop on disk like any other."""
@@ -472,9 +473,11 @@ def _update_vehicle(vehicle, work, bdt2, gdt):
 @jitted
 def _record(vehicle, track, contact, outputs, work, step):
     """Column `step` of the outputs (the contact positions of the step already in `work`):
-    contact forces, wheel and rail at the contacts, irregularities, and the pad, ballast and
-    base forces of the recorded sleepers."""
-    u, udot, shapes, dofs = track.u, track.udot, work.shapes, work.dofs
+    contact forces, wheel and rail at the contacts, irregularities, and the pad, support and
+    base forces of the recorded supports, each a sum of terms
+    k (u_a - u_b) + c (u̇_a - u̇_b) + m ü_a (b < 0: the fixed base;
+    :mod:`railvib.track.assembly`)."""
+    u, udot, uddot, shapes, dofs = track.u, track.udot, track.uddot, work.shapes, work.dofs
     position, reference = work.position, vehicle.reference
     record_dofs, c_all, records = outputs.record_dofs, outputs.record_coefficients, outputs.records
     for i in range(contact.force.size):
@@ -485,12 +488,18 @@ def _record(vehicle, track, contact, outputs, work, step):
         outputs.wheel[i, step] = position[i] - reference[i]
         outputs.rail[i, step] = s
         outputs.irregularity[i, step] = work.r[i]
+    n_force, n_term = record_dofs.shape[1], record_dofs.shape[2]
     for m in range(record_dofs.shape[0]):
-        w, sl, fd = record_dofs[m, 0], record_dofs[m, 1], record_dofs[m, 2]
-        c = c_all[m]
-        records[m, 0, step] = c[0] * (u[w] - u[sl]) + c[1] * (udot[w] - udot[sl])
-        records[m, 1, step] = c[2] * (u[sl] - u[fd]) + c[3] * (udot[sl] - udot[fd])
-        records[m, 2, step] = c[4] * u[fd] + c[5] * udot[fd]
+        for r in range(n_force):
+            s = 0.0
+            for t in range(n_term):
+                a, b = record_dofs[m, r, t, 0], record_dofs[m, r, t, 1]
+                c = c_all[m, r, t]
+                if b >= 0:
+                    s += c[0] * (u[a] - u[b]) + c[1] * (udot[a] - udot[b]) + c[2] * uddot[a]
+                else:
+                    s += c[0] * u[a] + c[1] * udot[a] + c[2] * uddot[a]
+            records[m, r, step] = s
 
 
 @jitted(SIGNATURE)

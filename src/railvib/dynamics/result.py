@@ -5,6 +5,17 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+_MODEL = {
+    "ballasted": "one rail, half vehicle; pads per rail seat, half sleeper (and under-sleeper "
+                 "pad), half ballast (and mat) and half foundation per sleeper",
+    "slab": "one rail, half vehicle; pads per fastening (or a continuous embedding), half "
+            "slab beam, half foundation per fastening spacing",
+    "floating_slab": "one rail, half vehicle; pads per fastening, half floating slab beam, half "
+                     "resilient layer, half base slab beam (if any), half foundation per "
+                     "fastening spacing",
+}
+"""What the one-rail model carries, by track type (result attribute ``model``)."""
+
 
 def contact_loss_intervals(force, time) -> list[tuple[int, float, float]]:
     """``(wheel index, start, end)`` [s] of every stretch where a wheel's force is zero."""
@@ -46,9 +57,12 @@ def build_dataset(*, vehicle, model, out, iterations, records, record, static_lo
         "static_wheel_load": var(("wheel",), static_load, "N",
                                  "static wheel load on the flexible track"),
         "pad_force": var(("sleeper", "time"), records[:, 0], "N",
-                         "rail pad force (rail on sleeper), compression positive"),
-        "ballast_force": var(("sleeper", "time"), records[:, 1], "N",
-                             "ballast force under half the sleeper, compression positive"),
+                         "rail pad force (rail on sleeper or slab; a continuous embedding over "
+                         "one support spacing), compression positive"),
+        "support_force": var(("sleeper", "time"), records[:, 1], "N",
+                             "force of the track on the foundation at the support (one rail: "
+                             "the ballast, mat or resilient layer, or the slab's on the "
+                             "foundation), compression positive"),
         "foundation_force": var(("sleeper", "time"), records[:, 2], "N",
                                 "force of the foundation mass on the fixed base (one rail)"),
         "newton_iterations": var(("time",), iterations, "1", "Newton iterations of the step"),
@@ -65,7 +79,8 @@ def build_dataset(*, vehicle, model, out, iterations, records, record, static_lo
         "wheel_name": ("wheel", np.array(vehicle.wheel_names, dtype=object),
                        {"units": "1", "long_name": "wheel name"}),
         "sleeper_position": ("sleeper", model.sleeper_positions[record],
-                             {"units": "m", "long_name": "sleeper position along the track"}),
+                             {"units": "m", "long_name": "position of the support (sleeper or "
+                                                         "fastening) along the track"}),
     }
     attrs = {"time_step": dt, "track_length": model.y_end - model.y_start,
              "track_first_sleeper": model.y_start, "passage_start": track_start,
@@ -74,7 +89,8 @@ def build_dataset(*, vehicle, model, out, iterations, records, record, static_lo
              "vehicle": vehicle.name, "newton_failures": failures,
              "time_loop_seconds": loop_seconds,
              "mean_newton_iterations": float(iterations[1:].mean()) if n_t > 1 else 0.0,
-             "model": "one rail, half vehicle; pads per rail seat, half sleeper, half ballast "
-                      "and half foundation per sleeper",
+             "model": _MODEL[model.track.kind], "track_type": model.track.kind,
+             "support_spacing": model.track.support_spacing,
+             "continuous_pads": int(model.track.continuous_pads),
              **model.foundation.as_attrs()}
     return xr.Dataset(data, coords=coords, attrs=attrs)

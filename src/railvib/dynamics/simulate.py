@@ -51,20 +51,21 @@ def simulate(vehicle, track, defects, speed, *, foundation: Foundation, time_ste
              track_start=None, track_end=None, maximum_frequency=MAXIMUM_FREQUENCY,
              n_elements_per_bay=None, record_sleepers=None) -> xr.Dataset:
     """Simulate the passage of `vehicle` (a :class:`railvib.vehicle.Vehicle` or a vehicle
-    preset name) over `defects` on `track` (a :class:`railvib.track_soil.BallastedTrack`, or
-    one rail's share of it, a :class:`railvib.track.OneRailTrack`) at `speed` [m/s].
+    preset name) over `defects` on `track` (a :class:`railvib.track_soil.BallastedTrack`,
+    :class:`~railvib.track_soil.SlabTrack` or :class:`~railvib.track_soil.FloatingSlabTrack`,
+    or one rail's share of it, a :class:`railvib.track.OneRailTrack`) at `speed` [m/s].
 
-    `foundation` is the lumped foundation (a :class:`railvib.track.Foundation`, per whole
-    sleeper): the one the pipeline fits to the 2.5D receptance of the site
-    (:func:`railvib.pipeline.site_foundation`), a given one, or a first estimate
+    `foundation` is the lumped foundation (a :class:`railvib.track.Foundation`, per support
+    point: a whole sleeper or a fastening spacing): the one the pipeline fits to the 2.5D
+    receptance of the site (:func:`railvib.pipeline.site_foundation`), a given one, or a first estimate
     (:func:`railvib.track.lysmer_foundation`). `time_step` [s] defaults to
     :func:`maximum_time_step`; `track_start`, `track_end` [m] bound the passage (module doc);
-    `record_sleepers`: positions [m] of the sleepers whose forces are returned (default: the
-    five nearest each local defect).
+    `record_sleepers`: positions [m] of the supports (sleepers, fastenings) whose forces are
+    returned (default: the five nearest each local defect).
 
     Returns a Dataset with ``contact_force`` (wheel, time) [N], ``dynamic_force``,
     ``wheel_displacement``, ``rail_displacement``, ``irregularity``, ``wheel_position``,
-    ``contact_loss``, ``pad_force``, ``ballast_force``, ``foundation_force`` (sleeper, time)
+    ``contact_loss``, ``pad_force``, ``support_force``, ``foundation_force`` (sleeper, time)
     [N], ``newton_iterations`` (time) and the contact-loss intervals ``loss_wheel``,
     ``loss_start``, ``loss_end`` (loss).
     """
@@ -115,7 +116,7 @@ def simulate(vehicle, track, defects, speed, *, foundation: Foundation, time_ste
 
     record = _record_sleepers(model, defects, record_sleepers, y_first, y_last)
     matrices, track_arrays = _loop_track(model, u, dt)
-    outputs = _loop_outputs(model, one_rail, found, record, F.size, n_step + 1)
+    outputs = _loop_outputs(model, record, F.size, n_step + 1)
     compiled = vehicle.compiled
     arguments = (
         _loop_vehicle(vehicle, q, F.size, dt), matrices, track_arrays,
@@ -145,9 +146,9 @@ def simulate(vehicle, track, defects, speed, *, foundation: Foundation, time_ste
 
 
 def _passage_track(one_rail, found, defects, y_start, y_end, n_elements_per_bay):
-    """The finite-element track from `y_start` [m] covering `y_end`, sleeper by sleeper, with
+    """The finite-element track from `y_start` [m] covering `y_end`, support by support, with
     the change of support of the defects that have one."""
-    d = one_rail.sleeper_spacing
+    d = one_rail.support_spacing
     n_sleeper = math.ceil((y_end - y_start) / d) + 1
     sleepers = y_start + d * np.arange(n_sleeper)
     factor = np.ones(n_sleeper)
@@ -201,16 +202,12 @@ def _loop_vehicle(vehicle, q, n_wheel, dt) -> kernel.VehicleArrays:
         reference=np.ascontiguousarray(vehicle.contact_reference, dtype=float))
 
 
-def _loop_outputs(model, one_rail, found, record, n_wheel, n_time) -> kernel.Outputs:
-    """Zeroed output buffers of the loop for `n_time` samples, and the dofs and support
-    coefficients of the recorded sleepers `record` (indices)."""
-    t = one_rail
-    coefficients = np.array([[model.support_factor[j] * t.pad_stiffness, t.pad_damping,
-                              model.support_factor[j] * t.ballast_stiffness, t.ballast_damping,
-                              found.stiffness / 2, found.damping / 2] for j in record])
+def _loop_outputs(model, record, n_wheel, n_time) -> kernel.Outputs:
+    """Zeroed output buffers of the loop for `n_time` samples, and the terms of the pad,
+    support and base forces of the recorded supports `record` (indices)."""
     return kernel.Outputs(
-        record_dofs=np.ascontiguousarray(model.sleeper_dofs[record]),
-        record_coefficients=np.ascontiguousarray(coefficients),
+        record_dofs=np.ascontiguousarray(model.force_dofs[record]),
+        record_coefficients=np.ascontiguousarray(model.force_coefficients[record]),
         force=np.zeros((n_wheel, n_time)), wheel=np.zeros((n_wheel, n_time)),
         rail=np.zeros((n_wheel, n_time)), irregularity=np.zeros((n_wheel, n_time)),
         iterations=np.zeros(n_time, dtype=np.int64), records=np.zeros((len(record), 3, n_time)))

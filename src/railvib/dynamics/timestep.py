@@ -6,7 +6,7 @@ Two times must be resolved, each by :data:`STEPS_PER_PERIOD` steps:
   spring :math:`k_H = \tfrac32 K_{Hz}^{2/3} P^{1/3}`:
   :math:`T_c = 2\pi/\sqrt{k_H (1/m_u + 1/m_r)}`, with the unsprung mass :math:`m_u` and the rail
   mass of half a sleeper bay :math:`m_r = m d/2` (the rail that moves with the contact at
-  these frequencies);
+  these frequencies; d the support spacing, sleepers or fastenings);
 - the time the wheel takes over the shortest feature of the defects, ``l / v``: the arc
   :math:`\sqrt{2RH - H^2}` over a step or gap edge of height H, the length of a dip, half the
   transfer of a crossing, the chord of a wheel flat, the shortest roughness wavelength.
@@ -67,7 +67,7 @@ def maximum_time_step(vehicle, track, defects, speed: float) -> float:
     loads = vehicle.static_wheel_loads()
     radius = [float(r) for r in vehicle.wheel_radius]
     unsprung = vehicle.unsprung_mass
-    rail_mass = one_rail.rail_mass_per_length * one_rail.sleeper_spacing / 2
+    rail_mass = one_rail.rail_mass_per_length * one_rail.support_spacing / 2
     times = []
     for i, R in enumerate(radius):
         K = one_rail.hertz_constant or hertz_from_radii(R, one_rail.rail_crown_radius)

@@ -1,30 +1,50 @@
-r"""The finite-element track of the time-domain model: one rail on discrete sleepers, pads,
-ballast and the coupled lumped-mass foundation.
+r"""The finite-element track of the time-domain model: one rail on discrete supports (sleepers
+on ballast, or fastenings on a slab or a floating slab) and the coupled lumped-mass foundation.
 
 .. math:: M \ddot u + C \dot u + K u = \sum_i N(y_i)\, F_i(t)
 
-Rail: Euler-Bernoulli elements (:mod:`.beam`), ``elements_per_bay`` per sleeper bay, free ends.
-At every sleeper node the rail rests on a pad (k_p, d_p) on half a sleeper (m_s), on half the
-ballast (k_b, d_b) on the foundation mass (m_f + m_b), which rests on (k_f, d_f) and is coupled
-to its neighbours by (k_c, d_c) (all one-rail values, :class:`.OneRailTrack`). The rail loss
-factor η_r becomes stiffness-proportional damping :math:`C_r = (\eta_r/\omega_r) K_r`, exact at
-:data:`RAIL_DAMPING_FREQUENCY`. A factor per sleeper on k_p and k_b models a stiffer or softer
-support (a crossing, a transition).
+Rail: Euler-Bernoulli elements (:mod:`.beam`), ``elements_per_bay`` per support bay (the
+sleeper or fastening spacing d), free ends. At every support node the rail rests on a pad
+(k_p, d_p) on the support below (one-rail values, :class:`.OneRailTrack`):
 
-Degrees of freedom, node by node along the track: (w, θ) of the rail node, then, at a sleeper
-node, the sleeper and the foundation mass. The matrices are stored as skylines
-(:mod:`railvib._linalg.skyline`), whose envelope reaches one bay back only at the foundation
-masses.
+- ballasted: half a sleeper (m_s), [a massless node under the under-sleeper pad (k_u, d_u)],
+  half the ballast (k_b, d_b), [a node carrying the ballast mass on the ballast mat (k_m,
+  d_m)], the foundation mass (m_f + m_b, or m_f under a mat);
+- slab: half the slab, an Euler-Bernoulli beam on the rail's mesh (EI_s, m_s, η_s), whose
+  support nodes carry the foundation (m_f on k_f, d_f) lumped on them;
+- floating slab: the slab beam on the resilient layer (k_l, d_l, one spring per support node),
+  on the half base slab (a beam on the same mesh, carrying the foundation at its support
+  nodes) or on the foundation mass.
+
+A continuous rail support (``continuous_pads``) is spread along the rail elements,
+:math:`\bar k_p \int N^T N\,dy` between the rail and the slab element below
+(:math:`\bar k_p = k_p/d`): the consistent matrix of a Winkler layer between two beams on one
+mesh. The foundation masses rest on (k_f, d_f) and neighbours are coupled by (k_c, d_c). Loss
+factors η become stiffness-proportional damping :math:`C = (\eta/\omega_r) K`, exact at
+:data:`RAIL_DAMPING_FREQUENCY`. A factor per support on the pad and on the spring under the
+sleeper or slab (ballast, resilient layer) models a stiffer or softer support (a crossing).
+
+Degrees of freedom, node by node along the track: (w, θ) of the rail node, (w, θ) of the slab
+and base slab at that node, then, at a support node, the sleeper, the under-sleeper pad and
+mat nodes and the foundation mass (where they exist). The matrices are stored as skylines
+(:mod:`railvib._linalg.skyline`), whose envelope reaches one bay back at the foundation masses
+and, on slab track, one element back along the slabs.
+
+Each support also gets three recorded forces, as sums of up to :data:`N_FORCE_TERMS` terms
+:math:`k (u_a - u_b) + c (\dot u_a - \dot u_b) + m \ddot u_a` (b = -1: the fixed base): the
+pad force, the force into the foundation (the ballast, mat or resilient layer on the foundation
+mass; where the slab rests on the foundation, the foundation's reaction m_f ü + k_f u + d_f u̇
+plus the coupling) and the force of the foundation on the fixed base.
 
 Notation
 --------
 =====  ===================  =======================================  ======
-d      sleeper_spacing      distance between sleepers                m
+d      support_spacing      distance between supports                m
 h      element_length       rail element length, d / n_e             m
-n_e    elements_per_bay     rail elements per sleeper bay            -
+n_e    elements_per_bay     rail elements per support bay            -
 u      displacement         degrees of freedom, z down               m, rad
 N      shape_functions      consistent load vector of a point force  -, m
-f_j    support_factor       factor on k_p and k_b at sleeper j       -
+f_j    support_factor       factor on the support springs at j       -
 =====  ===================  =======================================  ======
 """
 
@@ -39,10 +59,15 @@ import scipy.sparse.linalg
 
 from railvib._linalg import skyline
 from railvib.track.beam import element_mass, element_stiffness, shape_functions
-from railvib.track.support import Foundation, OneRailTrack
+from railvib.track.support import Beam, Foundation, OneRailTrack
 
 RAIL_DAMPING_FREQUENCY = 100.0
-"""Frequency [Hz] at which the stiffness-proportional rail damping has the rail loss factor."""
+"""Frequency [Hz] at which the stiffness-proportional rail (and slab) damping has the loss
+factor."""
+
+N_FORCE_TERMS = 3
+"""Terms of a recorded support force (module docstring): the foundation's reaction on a slab
+node has three (its own and the couplings to both neighbours)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,13 +76,15 @@ class TrackModel:
 
     track: OneRailTrack
     foundation: Foundation
-    y_start: float                 # m, first sleeper and first rail node
+    y_start: float                 # m, first support and first rail node
     element_length: float          # m
     elements_per_bay: int
-    element_dofs: np.ndarray       # (n_element, 4) int64: w_a, θ_a, w_b, θ_b
-    sleeper_positions: np.ndarray  # (n_sleeper,) m
-    sleeper_dofs: np.ndarray       # (n_sleeper, 3) int64: rail w, sleeper, foundation
-    support_factor: np.ndarray     # (n_sleeper,) -
+    element_dofs: np.ndarray       # (n_element, 4) int64: rail w_a, θ_a, w_b, θ_b
+    sleeper_positions: np.ndarray  # (n_support,) m, the support points (sleepers, fastenings)
+    sleeper_dofs: np.ndarray       # (n_support, 3) int64: rail w, node under the pad, foundation
+    support_factor: np.ndarray     # (n_support,) -
+    force_dofs: np.ndarray         # (n_support, 3, N_FORCE_TERMS, 2) int64: a, b of each term
+    force_coefficients: np.ndarray  # (n_support, 3, N_FORCE_TERMS, 3): k, c, m of each term
     mass: scipy.sparse.csc_matrix
     damping: scipy.sparse.csc_matrix
     stiffness: scipy.sparse.csc_matrix
@@ -75,8 +102,13 @@ class TrackModel:
 
     @property
     def y_end(self) -> float:
-        """Position of the last sleeper and rail node [m]."""
+        """Position of the last support and rail node [m]."""
         return float(self.sleeper_positions[-1])
+
+    @property
+    def support_positions(self) -> np.ndarray:
+        """Positions [m] of the support points (sleepers, or fastenings of slab track)."""
+        return self.sleeper_positions
 
     @property
     def rail_dofs(self) -> np.ndarray:
@@ -126,26 +158,18 @@ class TrackModel:
 def assemble_track(track: OneRailTrack, foundation: Foundation, *, y_start: float,
                    n_sleeper: int, elements_per_bay: int,
                    support_factor=None) -> TrackModel:
-    """Assemble the track with `n_sleeper` sleepers from `y_start` [m], `elements_per_bay`
-    rail elements per bay and an optional `support_factor` (n_sleeper,) on pads and ballast."""
-    d, n_e = track.sleeper_spacing, int(elements_per_bay)
+    """Assemble the track with `n_sleeper` support points (sleepers or fastenings) from
+    `y_start` [m], `elements_per_bay` rail elements per bay and an optional `support_factor`
+    (n_sleeper,) on the pads and the spring under the sleeper or slab (module docstring)."""
+    d, n_e = track.support_spacing, int(elements_per_bay)
     if n_sleeper < 2 or n_e < 1:
-        raise ValueError("need at least 2 sleepers and 1 element per bay")
+        raise ValueError("need at least 2 supports and 1 element per bay")
     h = d / n_e
     factor = np.ones(n_sleeper) if support_factor is None else np.asarray(support_factor, float)
-    n_node = (n_sleeper - 1) * n_e + 1
-    node_dof = np.empty(n_node, dtype=np.int64)
-    sleeper_dofs = np.empty((n_sleeper, 3), dtype=np.int64)
-    index = 0
-    for i in range(n_node):
-        node_dof[i] = index
-        index += 2
-        if i % n_e == 0:
-            sleeper_dofs[i // n_e] = (node_dof[i], index, index + 1)
-            index += 2
-    n_dof = index
-    element_dofs = np.stack([node_dof[:-1], node_dof[:-1] + 1, node_dof[1:], node_dof[1:] + 1],
-                            axis=1)
+    layout = _Layout(track, n_sleeper, n_e)
+    n_dof = layout.n_dof
+    sleeper_dofs = np.stack([layout.rail[::n_e], layout.under_pad, layout.foundation], axis=1)
+    element_dofs = _element_dofs(layout.rail)
 
     rows, cols, m_val, c_val, k_val = [], [], [], [], []
 
@@ -157,22 +181,81 @@ def assemble_track(track: OneRailTrack, foundation: Foundation, *, y_start: floa
         c_val.append(np.broadcast_to(c, r.shape).ravel())
         k_val.append(np.broadcast_to(k, r.shape).ravel())
 
-    ke = element_stiffness(bending_stiffness=track.rail_bending_stiffness, length=h)
-    me = element_mass(mass_per_length=track.rail_mass_per_length, length=h)
-    ce = track.rail_loss_factor / (2 * np.pi * RAIL_DAMPING_FREQUENCY) * ke
-    for dofs in element_dofs:
-        add(dofs, me, ce, ke)
+    def add_beam(element_dofs, beam):
+        ke = element_stiffness(bending_stiffness=beam.bending_stiffness, length=h)
+        me = element_mass(mass_per_length=beam.mass_per_length, length=h)
+        ce = beam.loss_factor / (2 * np.pi * RAIL_DAMPING_FREQUENCY) * ke
+        for dofs in element_dofs:
+            add(dofs, me, ce, ke)
+
+    add_beam(element_dofs, Beam(track.rail_bending_stiffness, track.rail_mass_per_length,
+                                track.rail_loss_factor))
+    slabs = [(track.slab, layout.slab), (track.base_slab, layout.base)]
+    for beam, node_dofs in slabs:
+        if beam is not None:
+            add_beam(_element_dofs(node_dofs), beam)
+    if track.continuous_pads:     # a Winkler layer between the rail and the slab elements
+        layer = element_mass(mass_per_length=1.0, length=h) / d
+        layer = np.block([[layer, -layer], [-layer, layer]])
+        for e, (rail, slab) in enumerate(zip(element_dofs, _element_dofs(layout.slab),
+                                             strict=True)):
+            f = factor[min(round((e + 0.5) / n_e), n_sleeper - 1)]   # the nearest support
+            add(np.concatenate([rail, slab]), np.zeros((8, 8)), track.pad_damping * layer,
+                f * track.pad_stiffness * layer)
+
     link = np.array([[1.0, -1.0], [-1.0, 1.0]])
     zero2 = np.zeros((2, 2))
     half = 0.5
+    forces = _SupportForces(n_sleeper)
+
+    def spring(j, a, b, k, c, record=None):
+        add(np.array([a, b]), zero2, c * link, k * link)
+        if record is not None:
+            forces.add(j, record, a, b, k, c, 0.0)
+
+    def point_mass(dof, m):
+        add(np.array([dof]), np.array([[m]]), np.zeros((1, 1)), np.zeros((1, 1)))
+
     for j, (w, s, f) in enumerate(sleeper_dofs):
-        add(np.array([w, s]), zero2, track.pad_damping * link,
-            factor[j] * track.pad_stiffness * link)
-        add(np.array([s, f]), zero2, track.ballast_damping * link,
-            factor[j] * track.ballast_stiffness * link)
-        add(np.array([s]), np.array([[track.sleeper_mass]]), np.zeros((1, 1)), np.zeros((1, 1)))
-        add(np.array([f]), np.array([[half * foundation.mass + track.ballast_mass]]),
+        k_pad = factor[j] * track.pad_stiffness
+        if track.continuous_pads:          # the layer's force over d about the support
+            forces.add(j, 0, w, s, k_pad, track.pad_damping, 0.0)
+        else:
+            spring(j, w, s, k_pad, track.pad_damping, record=0)
+        if track.kind == "ballasted":
+            top, bottom = s, layout.mat[j] if track.ballast_mat_stiffness > 0 else f
+            if track.under_sleeper_pad_stiffness > 0:
+                spring(j, s, layout.usp[j], track.under_sleeper_pad_stiffness,
+                       track.under_sleeper_pad_damping)
+                top = layout.usp[j]
+            spring(j, top, bottom, factor[j] * track.ballast_stiffness, track.ballast_damping,
+                   record=None if bottom != f else 1)
+            if bottom != f:
+                spring(j, bottom, f, track.ballast_mat_stiffness, track.ballast_mat_damping,
+                       record=1)
+            point_mass(s, track.sleeper_mass)
+            if bottom != f:
+                point_mass(bottom, track.ballast_mass)
+                base_mass = half * foundation.mass
+            else:
+                base_mass = half * foundation.mass + track.ballast_mass
+        elif track.kind == "floating_slab":
+            spring(j, s, layout.resilient_bottom[j], factor[j] * track.resilient_stiffness,
+                   track.resilient_damping, record=None if layout.base is not None else 1)
+            base_mass = half * foundation.mass
+        else:
+            base_mass = half * foundation.mass
+        add(np.array([f]), np.array([[base_mass]]),
             np.array([[half * foundation.damping]]), np.array([[half * foundation.stiffness]]))
+        forces.add(j, 2, f, -1, half * foundation.stiffness, half * foundation.damping, 0.0)
+        if layout.foundation_on_slab:      # the reaction of the foundation lumped on the slab
+            forces.add(j, 1, f, -1, half * foundation.stiffness, half * foundation.damping,
+                       half * foundation.mass)
+            for other in (j - 1, j + 1):
+                if 0 <= other < n_sleeper:
+                    forces.add(j, 1, f, sleeper_dofs[other, 2],
+                               half * foundation.coupling_stiffness,
+                               half * foundation.coupling_damping, 0.0)
         if j + 1 < n_sleeper:
             f_next = sleeper_dofs[j + 1, 2]
             add(np.array([f, f_next]), zero2, half * foundation.coupling_damping * link,
@@ -188,16 +271,93 @@ def assemble_track(track: OneRailTrack, foundation: Foundation, *, y_start: floa
     return TrackModel(track=track, foundation=foundation, y_start=float(y_start),
                       element_length=h, elements_per_bay=n_e, element_dofs=element_dofs,
                       sleeper_positions=y_start + d * np.arange(n_sleeper),
-                      sleeper_dofs=sleeper_dofs, support_factor=factor, mass=M, damping=C,
-                      stiffness=K, top=top, start=start)
+                      sleeper_dofs=sleeper_dofs, support_factor=factor,
+                      force_dofs=forces.dofs, force_coefficients=forces.coefficients,
+                      mass=M, damping=C, stiffness=K, top=top, start=start)
+
+
+def _element_dofs(node_dofs) -> np.ndarray:
+    """(n_node - 1, 4) int64: w_a, θ_a, w_b, θ_b of each beam element from the w dof of each
+    node (its θ follows it)."""
+    return np.stack([node_dofs[:-1], node_dofs[:-1] + 1, node_dofs[1:], node_dofs[1:] + 1],
+                    axis=1)
+
+
+class _Layout:
+    """The degrees of freedom of the track, node by node (module docstring): the w dof of the
+    rail, slab and base slab at every node (θ follows w), and at every support the node under
+    the pad, the under-sleeper pad and mat nodes, the bottom of the resilient layer and the
+    foundation (arrays of dof indices, -1 where absent)."""
+
+    def __init__(self, track: OneRailTrack, n_support: int, n_e: int):
+        n_node = (n_support - 1) * n_e + 1
+        kind = track.kind
+        self.rail = np.empty(n_node, dtype=np.int64)
+        self.slab = np.empty(n_node, dtype=np.int64) if track.slab is not None else None
+        self.base = np.empty(n_node, dtype=np.int64) if track.base_slab is not None else None
+        self.under_pad, self.foundation, self.usp, self.mat, self.resilient_bottom = (
+            -np.ones(n_support, dtype=np.int64) for _ in range(5))
+        self.foundation_on_slab = kind == "slab" or self.base is not None
+        index = 0
+
+        def new() -> int:
+            nonlocal index
+            index += 1
+            return index - 1
+
+        for i in range(n_node):
+            self.rail[i] = index
+            index += 2
+            for beam in (self.slab, self.base):
+                if beam is not None:
+                    beam[i] = index
+                    index += 2
+            if i % n_e:
+                continue
+            j = i // n_e
+            if kind == "ballasted":
+                self.under_pad[j] = new()
+                if track.under_sleeper_pad_stiffness > 0:
+                    self.usp[j] = new()
+                if track.ballast_mat_stiffness > 0:
+                    self.mat[j] = new()
+                self.foundation[j] = new()
+                continue
+            self.under_pad[j] = self.slab[i]
+            if kind == "slab":
+                self.foundation[j] = self.slab[i]
+            elif self.base is not None:
+                self.resilient_bottom[j] = self.foundation[j] = self.base[i]
+            else:
+                self.resilient_bottom[j] = self.foundation[j] = new()
+        self.n_dof = index
+
+
+class _SupportForces:
+    """The terms of the three recorded forces of every support (module docstring)."""
+
+    def __init__(self, n_support: int):
+        self.dofs = np.zeros((n_support, 3, N_FORCE_TERMS, 2), dtype=np.int64)
+        self.dofs[..., 1] = -1
+        self.coefficients = np.zeros((n_support, 3, N_FORCE_TERMS, 3))
+        self._count = np.zeros((n_support, 3), dtype=np.int64)
+
+    def add(self, j, which, a, b, k, c, m):
+        """Add the term k (u_a - u_b) + c (u̇_a - u̇_b) + m ü_a to force `which` of support
+        `j` (b = -1: the fixed base)."""
+        t = self._count[j, which]
+        self._count[j, which] += 1
+        self.dofs[j, which, t] = (a, b)
+        self.coefficients[j, which, t] = (k, c, m)
 
 
 def elements_per_bay(track: OneRailTrack, *, maximum_frequency: float,
                      elements_per_wavelength: float = 8.0) -> int:
-    """Rail elements per sleeper bay so that the free bending wavelength of the rail at
+    """Rail elements per support bay so that the free bending wavelength of the rail at
     `maximum_frequency` [Hz], :math:`2\\pi (EI/(m\\omega^2))^{1/4}`, spans at least
-    `elements_per_wavelength` elements."""
+    `elements_per_wavelength` elements (the slabs, much stiffer for their mass, share the
+    mesh and have longer waves)."""
     omega = 2 * np.pi * maximum_frequency
     wavelength = 2 * np.pi * (track.rail_bending_stiffness
                               / (track.rail_mass_per_length * omega**2)) ** 0.25
-    return max(1, math.ceil(elements_per_wavelength * track.sleeper_spacing / wavelength))
+    return max(1, math.ceil(elements_per_wavelength * track.support_spacing / wavelength))

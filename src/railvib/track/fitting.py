@@ -64,9 +64,10 @@ _NAMES = ("mass", "stiffness", "damping", "coupling_stiffness", "coupling_dampin
 def lumped_receptance(track, foundation: Foundation, frequency, *, n_bay: int = FIT_BAYS,
                       elements_per_bay: int = 2) -> np.ndarray:
     """Receptance H_l [m/N], shape (n_frequency,), of the one-rail lumped track at a rail seat
-    over a sleeper, at `frequency` [Hz] (module docstring)."""
+    over a support point (sleeper or fastening), at `frequency` [Hz] (module docstring);
+    `track` of any type (:meth:`railvib.track.OneRailTrack.from_track`)."""
     one_rail = OneRailTrack.from_track(track)
-    d = one_rail.sleeper_spacing
+    d = one_rail.support_spacing
     model = assemble_track(one_rail, foundation, y_start=-0.5 * n_bay * d, n_sleeper=n_bay + 1,
                            elements_per_bay=elements_per_bay)
     omega = 2 * np.pi * np.atleast_1d(np.asarray(frequency, dtype=float))

@@ -24,7 +24,7 @@ from railvib.dynamics import compliance, kernel
 from railvib.dynamics.static import static_equilibrium
 from railvib.dynamics.timestep import _as_list, maximum_time_step
 from railvib.errors import InputError
-from railvib.track.assembly import assemble_track, elements_per_bay
+from railvib.track.assembly import assemble_track, elements_per_bay, slab_decay_length
 from railvib.track.support import Foundation, OneRailTrack
 
 RUN_IN = 1.5
@@ -32,7 +32,13 @@ RUN_IN = 1.5
 
 TRACK_MARGIN = 6.0
 """Track [m] beyond the outermost wheel positions: about 8 decay lengths of the rail
-deflection, so the free ends do not change the forces."""
+deflection, so the free ends do not change the forces; on slab track at least
+:data:`SLAB_DECAY_LENGTHS` decay lengths of the slab (:func:`railvib.track.assembly.
+slab_decay_length`; with the Lysmer foundation on the Brussels soil, 11 m on the metro slab
+and 19 m under the floating slab)."""
+
+SLAB_DECAY_LENGTHS = 8.0
+"""Static decay lengths of the slowest slab beam in the track beyond the wheels."""
 
 MAXIMUM_FREQUENCY = 1000.0
 """Highest frequency [Hz] the rail mesh resolves (8 elements per free bending wavelength)."""
@@ -101,8 +107,9 @@ def simulate(vehicle, track, defects, speed, *, foundation: Foundation, time_ste
                          f"{y_first - length:g}", unit="m")
     duration = (y_last - y_first + length) / speed
     n_step = math.ceil(duration / dt)
-    model = _passage_track(one_rail, found, defects, y_first - length - TRACK_MARGIN,
-                           y_last + length + TRACK_MARGIN,
+    margin = max(TRACK_MARGIN, SLAB_DECAY_LENGTHS * slab_decay_length(one_rail, found))
+    model = _passage_track(one_rail, found, defects, y_first - length - margin,
+                           y_last + length + margin,
                            n_elements_per_bay or elements_per_bay(
                                one_rail, maximum_frequency=maximum_frequency))
 

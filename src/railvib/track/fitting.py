@@ -41,12 +41,14 @@ H      receptance           rail displacement per unit rail force       m/N
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import scipy.optimize
 import scipy.sparse
 import scipy.sparse.linalg
 
-from railvib.track.assembly import assemble_track
+from railvib.track.assembly import assemble_track, slab_decay_length
 from railvib.track.support import Foundation, OneRailTrack
 
 FIT_FREQUENCIES = np.geomspace(2.0, 100.0, 16)
@@ -56,7 +58,12 @@ COUPLING_EFFECT = 1e-4
 """Smallest relative change of the receptance that keeps a fitted coupling."""
 
 FIT_BAYS = 40
-"""Sleeper bays of the finite track used for the lumped receptance (±15 m at 0.75 m)."""
+"""Sleeper bays of the finite track used for the lumped receptance (±15 m at 0.75 m); more on
+slab track, whose slab decays slower (:data:`SLAB_DECAY_LENGTHS` on either side)."""
+
+SLAB_DECAY_LENGTHS = 8.0
+"""Static decay lengths of the slowest slab (:func:`railvib.track.assembly.slab_decay_length`)
+on either side of the load of the lumped receptance."""
 
 _NAMES = ("mass", "stiffness", "damping", "coupling_stiffness", "coupling_damping")
 
@@ -68,6 +75,9 @@ def lumped_receptance(track, foundation: Foundation, frequency, *, n_bay: int = 
     `track` of any type (:meth:`railvib.track.OneRailTrack.from_track`)."""
     one_rail = OneRailTrack.from_track(track)
     d = one_rail.support_spacing
+    # at least SLAB_DECAY_LENGTHS static decay lengths of a slab on either side of the load
+    n_bay = max(n_bay, 2 * math.ceil(SLAB_DECAY_LENGTHS * slab_decay_length(one_rail, foundation)
+                                     / d))
     model = assemble_track(one_rail, foundation, y_start=-0.5 * n_bay * d, n_sleeper=n_bay + 1,
                            elements_per_bay=elements_per_bay)
     omega = 2 * np.pi * np.atleast_1d(np.asarray(frequency, dtype=float))

@@ -2,7 +2,9 @@
 (every wheel over the step), on the default track; time steps per second of the compiled loop
 and of the whole call, degrees of freedom and Newton iterations per step. A last row runs the
 same passage from 20 m before the step, whose longer track has about 1,200 degrees of freedom
-(the size of the issue's target, 50,000 steps/s)."""
+(the size of the issue's target, 50,000 steps/s). Then one row per track type (a preset of each
+other section: under-sleeper pads, ballast mat, embedded, slab, floating slab), the same
+passage on the Lysmer foundation of the same soil: time steps per second of the loop."""
 
 from __future__ import annotations
 
@@ -11,11 +13,17 @@ from _timing import measure
 LONG_RUN_IN = 20.0
 """Distance [m] before the step where the long-track row starts (about 1,200 track dofs)."""
 
+SECTION_PRESETS = ("ballasted_tram_54e1_usp", "ballasted_tram_54e1_mat", "embedded_tram_grooved",
+                   "slab_metro", "floating_slab_tram")
+"""The track presets of the per-type rows (the default ballasted track is the first row)."""
+
 
 def run() -> list[dict]:
     from railvib.contact import StepUp
     from railvib.dynamics import simulate
-    from railvib.validation.checks.references_dynamics import preset_passage_track
+    from railvib.scenario import soil_preset, track_preset
+    from railvib.track import lysmer_foundation
+    from railvib.validation.checks.references_dynamics import ESTIMATE_SOIL, preset_passage_track
     from railvib.vehicle import preset
 
     vehicle = preset("t2000")
@@ -39,6 +47,17 @@ def run() -> list[dict]:
     long = [passage(track_start=-LONG_RUN_IN) for _ in range(2)]
     n_long, size_long = describe(long[0])
     loop_long = min(d.attrs["time_loop_seconds"] for d in long)
+    rows = []
+    for name in SECTION_PRESETS:
+        section = track_preset(name)
+        found = lysmer_foundation(section, soil_preset(ESTIMATE_SOIL).layers[0])
+        runs = [simulate(vehicle, section, defects, 30 / 3.6, foundation=found) for _ in range(3)]
+        n_section, size_section = describe(runs[0])
+        loop_section = min(d.attrs["time_loop_seconds"] for d in runs)
+        rows.append({"stage": f"time loop, {name} ({runs[0].attrs['track_type']})",
+                     "size": size_section, "wall_s": loop_section,
+                     "throughput": n_section / loop_section, "unit": "time steps/s",
+                     "peak_mb": None})
     return [
         {"stage": "vehicle/track time loop (compiled)", "size": size, "wall_s": loop,
          "throughput": n_step / loop, "unit": "time steps/s", "peak_mb": None},
@@ -47,4 +66,5 @@ def run() -> list[dict]:
         {"stage": f"time loop, passage from {LONG_RUN_IN:g} m before the step",
          "size": size_long, "wall_s": loop_long, "throughput": n_long / loop_long,
          "unit": "time steps/s", "peak_mb": None},
+        *rows,
     ]

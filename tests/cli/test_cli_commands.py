@@ -65,13 +65,18 @@ def test_schema_is_json_schema():
     assert schema["title"] == "Scenario" and "analysis" in schema["properties"]
 
 
-def test_run_stops_at_a_step_not_built_yet_and_writes_nothing(tmp_path):
-    """The vehicle/track interaction is built for ballasted track only: on an embedded (slab)
-    track run says so (exit code 3) and leaves no output folder."""
-    text = default_scenario_text().replace('preset = "ballasted_tram_54e1"',
-                                           'preset = "embedded_tram_grooved"')
-    path = tmp_path / "slab.toml"
-    path.write_text(text)
+def test_run_stops_at_a_step_not_built_yet_and_writes_nothing(tmp_path, monkeypatch):
+    """A step that is not built yet (here the time-domain track, made to refuse) says so
+    (exit code 3) and leaves no output folder."""
+    from railvib.errors import NotImplementedStepError
+    from railvib.track import OneRailTrack
+
+    def refuse(*args, **kwargs):
+        raise NotImplementedStepError("vehicle/track interaction on this track", "issue 0")
+
+    monkeypatch.setattr(OneRailTrack, "from_track", refuse)
+    path = tmp_path / "default.toml"
+    path.write_text(default_scenario_text())
     result = runner.invoke(app, ["run", str(path), "-o", str(tmp_path / "out")])
     assert result.exit_code == 3, result.stderr
     assert result.stderr.startswith("railvib: not implemented yet: vehicle/track interaction")

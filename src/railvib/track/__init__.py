@@ -1,10 +1,11 @@
-"""The time-domain track: one rail on discrete sleepers, pads, ballast and the coupled
-lumped-mass foundation (DESIGN.md section 3.4).
+"""The time-domain track: one rail on pads on discrete supports (sleepers on ballast with
+under-sleeper pads or a mat, or fastenings and embeddings on a slab or a floating slab) and the
+coupled lumped-mass foundation (DESIGN.md section 3.4).
 
 Modules, in the order of the method:
 
-``support``    one rail's share of the track fields (the halving), :class:`Foundation`
-``beam``       Euler-Bernoulli rail elements and Hermite shape functions
+``support``    one rail's share of the track fields of every type (the halving), :class:`Foundation`
+``beam``       Euler-Bernoulli rail and slab elements and Hermite shape functions
 ``assembly``   :func:`assemble_track`: the banded (skyline) M, C, K of the one-rail track
 ``fitting``    the foundation fitted to a rail receptance (the 2.5D one of the same site)
 

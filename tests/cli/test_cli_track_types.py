@@ -1,0 +1,57 @@
+"""``railvib run`` on every track preset: a scenario with ``track = "NAME"``, the default soil
+and vehicle, one receiver, a short passage and coarse frequencies, exits 0 and writes every
+output."""
+
+from __future__ import annotations
+
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from railvib.cli import app
+from railvib.scenario.presets import preset_names
+
+runner = CliRunner()
+
+SCENARIO = """title = "{name}, lean"
+track = "{name}"
+[vehicle]
+preset = "t2000"
+[soil]
+preset = "brussels"
+[defect]
+type = "step_up"
+position = 0.0
+height = 0.002
+[[receivers]]
+name = "8 m"
+x = 8.725
+[analysis]
+speed = 8.333333333333334
+frequency_min = 2.0
+frequency_max = 40.0
+track_start = -0.5
+track_end = 0.5
+"""
+
+NOT_IN_2P5D = {"floating_slab_tram"}
+"""Presets whose 2.5D cross-section (track_soil) is not built on this branch: the run stops
+there (exit 2), after the time-domain track; remove once the 2.5D model takes them."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", [pytest.param(
+    n, marks=pytest.mark.xfail(n in NOT_IN_2P5D, strict=True,
+                               reason="the 2.5D model of this section is built elsewhere"))
+    for n in preset_names("track")])
+def test_run_writes_every_output_on_every_track_preset(tmp_path, private_cache, name):
+    path = tmp_path / "scenario.toml"
+    path.write_text(SCENARIO.format(name=name))
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["run", str(path), "-o", str(out)])
+    assert result.exit_code == 0, result.stderr
+    for file in ("results.nc", "summary.csv", "report.html"):
+        assert (out / file).stat().st_size > 0
+    assert len(list((out / "figures").glob("*.png"))) >= 5
+    with xr.open_dataset(out / "results.nc") as results:
+        assert results.sizes["receiver"] == 1

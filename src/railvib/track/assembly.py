@@ -223,18 +223,19 @@ def assemble_track(track: OneRailTrack, foundation: Foundation, *, y_start: floa
         else:
             spring(j, w, s, k_pad, track.pad_damping, record=0)
         if track.kind == "ballasted":
-            top, bottom = s, layout.mat[j] if track.ballast_mat_stiffness > 0 else f
+            on_mat = track.ballast_mat_stiffness > 0
+            top, bottom = s, layout.mat[j] if on_mat else f     # the ballast between them
             if track.under_sleeper_pad_stiffness > 0:
-                spring(j, s, layout.usp[j], track.under_sleeper_pad_stiffness,
-                       track.under_sleeper_pad_damping)
                 top = layout.usp[j]
+                spring(j, s, top, track.under_sleeper_pad_stiffness,
+                       track.under_sleeper_pad_damping)
             spring(j, top, bottom, factor[j] * track.ballast_stiffness, track.ballast_damping,
-                   record=None if bottom != f else 1)
-            if bottom != f:
+                   record=None if on_mat else 1)
+            if on_mat:
                 spring(j, bottom, f, track.ballast_mat_stiffness, track.ballast_mat_damping,
                        record=1)
             point_mass(s, track.sleeper_mass)
-            if bottom != f:
+            if on_mat:                      # the ballast mass rests on the mat
                 point_mass(bottom, track.ballast_mass)
                 base_mass = half * foundation.mass
             else:

@@ -55,3 +55,23 @@ def test_a_continuous_embedding_has_no_fastening_passing_excitation(single_wheel
     # spread along the rail, only the foundation points under the stiff slab remain (2e-4)
     assert ripple[False] > 4e-3
     assert ripple[True] < 1e-3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["embedded_tram_grooved", "floating_slab_tram"])
+def test_halving_the_time_step_keeps_the_peak_force_on_slab_track(name):
+    """DESIGN.md 3.4: halving the step changes the peak force by less than 1 %, on the
+    continuous embedding and on the largest track (the floating slab on its base slab)."""
+    from railvib.contact import StepUp
+    from railvib.dynamics import maximum_time_step
+    from railvib.vehicle import preset
+
+    vehicle, defects = preset("t2000"), [StepUp(height=0.002, position=0.0)]
+    track = track_preset(name)
+    foundation = lysmer_foundation(track, soil_preset("brussels").layers[0])
+    dt = maximum_time_step(vehicle, track, defects, 30 / 3.6)
+    peaks = [float(simulate(vehicle, track, defects, 30 / 3.6, foundation=foundation,
+                            time_step=step, track_start=-0.5, track_end=0.5)
+                   .contact_force.max()) for step in (dt, dt / 2)]
+    # 5e-5 and 4e-4 measured
+    assert peaks[0] == pytest.approx(peaks[1], rel=1e-2, abs=0)

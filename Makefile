@@ -16,7 +16,8 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test]"
+	@echo "installing railvib and its dependencies (about 2 minutes on a fresh machine)"
+	$(BIN)/python -m pip install --progress-bar on -e ".[test]"
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -16,7 +16,7 @@ from railvib.scenario.defects import defect_location
 if TYPE_CHECKING:
     from railvib.soil import SoilProfile
     from railvib.track import Foundation
-    from railvib.track_soil import BallastedTrack, SlabTrack
+    from railvib.track_soil import BallastedTrack, FloatingSlabTrack, SlabTrack
     from railvib.vehicle import Vehicle
 
 
@@ -25,7 +25,7 @@ class Models:
     """The kernel objects of a scenario: what every later step takes."""
 
     soil: SoilProfile
-    track: BallastedTrack | SlabTrack
+    track: BallastedTrack | SlabTrack | FloatingSlabTrack
     vehicle: Vehicle
     defects: list
     """The defects (:mod:`railvib.contact`), in the scenario's order."""

@@ -80,8 +80,8 @@ DEFAULT_TRACK = "ballasted_tram_54e1"
 
 
 def track_preset(name: str = DEFAULT_TRACK):
-    """The kernel object of a track preset (:class:`railvib.track_soil.BallastedTrack` or
-    :class:`~railvib.track_soil.SlabTrack`)."""
+    """The kernel object of a track preset (:class:`railvib.track_soil.BallastedTrack`,
+    :class:`~railvib.track_soil.SlabTrack` or :class:`~railvib.track_soil.FloatingSlabTrack`)."""
     from railvib.track_soil import track_from_values
 
     return track_from_values(preset_values("track", name))

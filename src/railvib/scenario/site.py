@@ -31,8 +31,9 @@ class _TrackDocument(BaseModel):
 
 
 def load_track(source: str, *, field: str):
-    """The kernel track (:class:`~railvib.track_soil.BallastedTrack` or
-    :class:`~railvib.track_soil.SlabTrack`) of `source`: a track preset name, or a TOML file with
+    """The kernel track (:class:`~railvib.track_soil.BallastedTrack`,
+    :class:`~railvib.track_soil.SlabTrack` or :class:`~railvib.track_soil.FloatingSlabTrack`) of
+    `source`: a track preset name, or a TOML file with
     a ``[track]`` section (a preset with overrides, or the track in full) or the track's fields
     at its top level. An unknown preset name is reported as `field` (the argument's name)."""
     if source in preset_names("track"):

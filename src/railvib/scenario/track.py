@@ -62,8 +62,9 @@ class _RailFields(Section):
         return self
 
     def to_model(self):
-        """The kernel object, :class:`railvib.track_soil.BallastedTrack` or
-        :class:`~railvib.track_soil.SlabTrack` (SI, frozen)."""
+        """The kernel object, :class:`railvib.track_soil.BallastedTrack`,
+        :class:`~railvib.track_soil.SlabTrack` or :class:`~railvib.track_soil.FloatingSlabTrack`
+        (SI, frozen)."""
         return track_from_values(self.model_dump(exclude_none=True))
 
     @property

@@ -15,9 +15,10 @@ quantity is even in k_y, except the y component of the displacement, which is od
           u_y(y) = \frac{-i}{\pi}\int_0^\infty \tilde u_y(k_y)\sin(k_y y)\, dk_y .
 
 Load cases: "both_rails" is a unit force on each rail (the symmetric load); "one_rail" a unit
-force on the rail at x = +w/2 (half the symmetric plus half the antisymmetric load). The
-symmetric load needs only the symmetric half of the interface system (its rocking stiffness
-and antisymmetric responses are left NaN, unused); "one_rail" solves both.
+force on the rail at x = +w/2 (half the symmetric plus half the antisymmetric load);
+"antisymmetric" +1 on the rail at x = +w/2 and −1 on the other. The symmetric load needs only
+the symmetric half of the interface system (its rocking stiffness and antisymmetric responses
+are left NaN, unused); the others solve both.
 
 Notation
 --------
@@ -96,6 +97,8 @@ class CoupledIntegrand:
         """ũ of the loaded rail [m²/N], shape (n_component,) padded: (n_pair, n_component)."""
         if self.load == "both_rails":
             rail = response.rail_symmetric
+        elif self.load == "antisymmetric":
+            rail = response.rail_antisymmetric
         else:
             rail = 0.5 * (response.rail_symmetric + response.rail_antisymmetric)
         out = np.zeros((rail.size, self.n_component), dtype=complex)
@@ -127,7 +130,7 @@ class CoupledIntegrand:
         rows = itf.flexibility_rows(self.table, self.grid, freqs, ky)
         # the symmetric load needs only the symmetric half system: the rocking stiffness is
         # then NaN, and so the (unused) antisymmetric responses
-        rocking = self.load == "one_rail"
+        rocking = self.load != "both_rails"
         soil = itf.solve_interface(rows.reshape(n_q * n_p, -1), self.grid, rocking=rocking)
         with contextlib.nullcontext() if rocking else np.errstate(invalid="ignore"):
             response = track_response(self.track, ky.ravel(),
@@ -140,6 +143,8 @@ class CoupledIntegrand:
         tractions = soil.traction_vertical * response.base_vertical[:, None]
         if self.load == "one_rail":
             tractions = 0.5 * (tractions + soil.traction_rocking * response.base_rocking[:, None])
+        elif self.load == "antisymmetric":
+            tractions = soil.traction_rocking * response.base_rocking[:, None]
         field = radiated_field(self.table, self.receiver_grid, self.receiver_tables, freqs, ky,
                                tractions.reshape(n_q, n_p, -1))
         out[..., 1:] = field.reshape(n_q, n_p, 3 * n_receiver)

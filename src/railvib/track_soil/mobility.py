@@ -28,11 +28,11 @@ from railvib.track_soil.coupled import CoupledIntegrand, initial_edges
 from railvib.track_soil.green_table import MIN_DAMPING, green_table, reference_wavenumber, soil_damping
 from railvib.track_soil.quadrature import integrate_adaptive
 from railvib.track_soil.radiation import receiver_grid
-from railvib.track_soil.sections import MIN_CLEARANCE, BallastedTrack, SlabTrack, receiver_clearance
+from railvib.track_soil.sections import MIN_CLEARANCE, TRACK_TYPES, receiver_clearance
 
 __all__ = ["track_receptance", "transfer_mobility", "transfer_mobility_dataset"]
 
-LOADS = ("both_rails", "one_rail")
+LOADS = ("both_rails", "one_rail", "antisymmetric")
 ACCURACY_NOTE = ("k_y integral: adaptive, the estimate is ky_relative_error; k_x grids and "
                  "Green's-function tables: below 1e-3 on refinement; interface mesh: first "
                  "order, about 2e-2 at the default (at least 24 elements, 8 per Rayleigh "
@@ -40,8 +40,8 @@ ACCURACY_NOTE = ("k_y integral: adaptive, the estimate is ky_relative_error; k_x
 
 
 def _check_track(track):
-    if not isinstance(track, BallastedTrack | SlabTrack):
-        raise InputError("track", track, "a BallastedTrack or a SlabTrack")
+    if not isinstance(track, tuple(TRACK_TYPES.values())):
+        raise InputError("track", track, "a BallastedTrack, a SlabTrack or a FloatingSlabTrack")
 
 
 def _check_soil(soil, *, required: bool):
@@ -233,7 +233,7 @@ def transfer_mobility(track, soil, frequency, receivers, *, load: str = "both_ra
     Parameters
     ----------
     track
-        A :class:`BallastedTrack` or :class:`SlabTrack`.
+        A :class:`BallastedTrack`, :class:`SlabTrack` or :class:`FloatingSlabTrack`.
     soil
         The :class:`railvib.soil.SoilProfile` (damping ratios >= 0.005).
     frequency
@@ -242,8 +242,9 @@ def transfer_mobility(track, soil, frequency, receivers, *, load: str = "both_ra
         Shape (n_receiver, 3): x from the track centre line, y along the track from the load,
         z depth >= 0 [m]; at least 0.1 m outside the footprint or below the surface.
     load
-        "both_rails" (a unit force on each rail) or "one_rail" (a unit force on the rail at
-        x = +gauge/2).
+        "both_rails" (a unit force on each rail), "one_rail" (a unit force on the rail at
+        x = +gauge/2, half the sum of the other two) or "antisymmetric" (+1 on the rail at
+        x = +gauge/2, −1 on the other).
     tolerance
         Relative accuracy of the adaptive k_y integral, per receiver and frequency.
     n_element
@@ -269,14 +270,16 @@ def track_receptance(track, soil, frequency, *, load: str = "both_rails",
     Parameters
     ----------
     track
-        A :class:`BallastedTrack` or :class:`SlabTrack`.
+        A :class:`BallastedTrack`, :class:`SlabTrack` or :class:`FloatingSlabTrack`.
     soil
         A :class:`railvib.soil.SoilProfile`, or None: a rigid base under the ballast (the
-        classical track model; for a slab track the slab is held fixed).
+        classical track model; for a slab track the slab is held fixed, for a floating slab
+        the resilient layer rests on the rigid base: :mod:`~railvib.track_soil.track_model`).
     frequency
         Frequencies [Hz], shape (n_frequency,), > 0.
     load
-        "both_rails" (a unit force on each rail, the displacement of either) or "one_rail".
+        "both_rails" (a unit force on each rail, the displacement of either), "one_rail" or
+        "antisymmetric" (the displacement of the rail at x = +gauge/2).
     tolerance
         Relative accuracy of the adaptive k_y integral.
 

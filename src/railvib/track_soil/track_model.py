@@ -6,40 +6,86 @@ freedom is a line quantity and the equations are algebraic. Loads are split into
 part (a unit force on each rail) and an antisymmetric part (+1 on the rail at x = +w/2, −1 on
 the rail at x = −w/2); a single loaded rail is half their sum.
 
-Ballasted track (rail r, sleeper s, ballast bottom b = the footprint on the soil; rotations φ
-about the y axis, a displacement x φ at abscissa x, z down)::
+Every track type is the two rails on their pads over a *chain* of nodes 1 … n, each rigid
+across the track (a vertical displacement u_i in the symmetric case, a rotation φ_i about the
+y axis in the antisymmetric case, z down), node i resting on node i + 1 through a spring
+κ_i (per metre of track) and the last node n, the footprint of width 2b, on the soil. Node i
+has its own dynamic stiffness A_i: −m_i ω² for a lumped mass, the beam term
+:math:`D = EI(1 + i\eta)k_y^4 - m\omega^2` for a slab (symmetric case), −J_i ω² for its rocking.
+With the lever arm a = w/2 of the rail seats (λ = 1 symmetric, λ = a antisymmetric)::
 
-    symmetric      (D_r + k̄_p) u_r − k̄_p u_s = 1
-                   (2k̄_p + k̄_b − M_s ω²) u_s − 2k̄_p u_r − k̄_b u_b = 0
-                   (k̄_b − M_b ω² + S_v) u_b − k̄_b u_s = 0
-    antisymmetric  (D_r + k̄_p) u_a − k̄_p a φ_s = 1                       (a = w/2)
-                   (2k̄_p a² + k̄_bθ − J_s ω²) φ_s − 2k̄_p a u_a − k̄_bθ φ_b = 0
-                   (k̄_bθ − J_b ω² + S_θ) φ_b − k̄_bθ φ_s = 0
+    rail        (D_r + k̄_p) u_r − k̄_p λ u_1 = 1
+    node 1      (2k̄_p λ² + κ_1 + A_1) u_1 − 2k̄_p λ u_r − κ_1 u_2 = 0
+    node i      (κ_{i−1} + κ_i + A_i) u_i − κ_{i−1} u_{i−1} − κ_i u_{i+1} = 0
+    node n      (κ_{n−1} + A_n + S) u_n − κ_{n−1} u_{n−1} = 0        S = S_v or S_θ
 
-with :math:`D_r = E_r I_r (1 + i\eta_r) k_y^4 - m_r\omega^2`, :math:`\bar k_p = (k_p + i\omega
-c_p)/d`, :math:`\bar k_b = (k_b + i\omega c_b)/d`, the ballast springs spread evenly under the
-sleeper (:math:`\bar k_{b\theta} = \bar k_b L_s^2/12`), half the ballast mass on the sleeper and
-half on the ballast bottom. :math:`S_v, S_\theta` are the vertical and rocking dynamic
-stiffnesses of the soil under the rigid footprint (:mod:`railvib.track_soil.interface`); a rigid
-base is :math:`S \to \infty` (u_b = φ_b = 0). Slab track: the sleeper and ballast equations are
-replaced by the slab beam on the soil, :math:`(D_s + 2\bar k_p + S_v) u_s - 2\bar k_p u_r = 0`
-and :math:`(2\bar k_p a^2 - J_{sl}\omega^2 + S_\theta)\varphi - 2\bar k_p a u_a = 0`.
+condensed from the bottom up: with Q_n = κ_{n−1} + A_n + S and
+Q_i = κ_{i−1} + κ_i + A_i − κ_i²/Q_{i+1} (κ_0 = 2k̄_p λ²),
+:math:`\tilde u_r = 1/(D_r + \bar k_p - 2\bar k_p^2\lambda^2/Q_1)`, u_1 = 2k̄_p λ u_r / Q_1 and
+u_{i+1} = κ_i u_i / Q_{i+1}; the footprint motion u_n (φ_n) drives the soil. **Rigid base**
+is the limit S → ∞ for every type: the footprint node n is held (u_n = φ_n = 0) and the chain
+ends at node n − 1 (Q_{n−1} = κ_{n−2} + κ_{n−1} + A_{n−1}); what sits on the footprint still
+moves on its springs.
+
+The chains (symmetric case; the rocking terms in the line below each):
+
+===============  =============================================================  ==============
+track            nodes (A_i) and springs (κ_i), top to bottom                    rigid base holds
+===============  =============================================================  ==============
+ballasted        sleeper −(m̄_s + m̄_b/2)ω² · k̄_b · ballast bottom −m̄_b ω²/2       ballast bottom
+ + USP           sleeper −m̄_s ω² · k̄_usp · ballast top −m̄_b ω²/2 · k̄_b · bottom
+ + ballast mat   … · ballast bottom −m̄_b ω²/2 · k̄_m 2b · footprint 0 (massless)    mat underside
+slab             slab D_s (on the soil itself)                                  the slab
+floating slab    slab D_sl · k̄_l · base slab D_bs (or footprint 0, no base)      base slab
+===============  =============================================================  ==============
+
+Rocking: the sleeper J̄_s (+ m̄_b L_s²/24 without USP), the ballast springs spread evenly under
+the sleeper (κ = k̄_b L_s²/12, the USP the same, k̄_usp L_s²/12), the ballast top and bottom
+m̄_b L_s²/24 and m̄_b (2b)²/24, the mat over the footprint k̄_m (2b)³/12, a slab J̄ = m̄ w²/12
+(no torsion), the resilient layer k̄_l w_sl²/12 (spread evenly across the floating slab).
+
+Where the half ballast mass goes. The participating ballast mass m̄_b is lumped half at the top
+of the ballast bed and half at its bottom. Without an under-sleeper pad the top of the ballast
+moves with the sleeper, so that half is the sleeper's (the equations of the paper); with a pad
+the ballast top is a node of its own under the pad, carrying that half (massless when the preset
+ballast is massless: the pad and the ballast are then springs in series). The ballast mat lies
+between the ballast bottom and a massless footprint on the soil. Zero stiffness means the
+element is absent, and the chain is then exactly the one without it (same operations, so the
+same numbers to the last bit).
+
+The slab of :class:`~railvib.track_soil.SlabTrack` is the footprint itself: on a rigid base it
+is held and only the rails move. For the floating slab on a rigid base the resilient layer rests
+on the rigid base (the classical mass–spring system of the transmissibility check).
 
 Notation
 --------
-=====  =========================  ===========================================  ===========
-k_y    wavenumber                 wavenumber along the track                   rad/m
-ω      omega                      angular frequency                            rad/s
-S_v    soil_vertical              vertical soil stiffness of the footprint     N/m^2
-S_θ    soil_rocking               rocking soil stiffness of the footprint      N m/m
-u_r    rail_symmetric             rail displacement, symmetric load            m²/N
-u_b    base_vertical              footprint displacement, symmetric load       m²/N
-u_a    rail_antisymmetric         rail displacement, antisymmetric load        m²/N
-φ_b    base_rocking               footprint rotation, antisymmetric load       rad m/N
-=====  =========================  ===========================================  ===========
+======  ============================  ===============================================  ===========
+k_y     wavenumber                    wavenumber along the track                       rad/m
+ω       omega                         angular frequency                                rad/s
+D_r     -                             rail beam term EI_r(1 + iη_r)k_y⁴ − m_r ω²        N/m^2
+k̄_p     pad_stiffness, pad_damping    pad under one rail, per metre (k_p + iωc_p)/d    N/m^2
+m̄_s     sleeper_mass                  sleeper mass per metre                           kg/m
+J̄_s     sleeper_inertia               sleeper rocking inertia per metre                kg m^2/m
+k̄_b     ballast_stiffness, _damping   ballast per metre                                N/m^2
+m̄_b     ballast_mass                  participating ballast mass per metre             kg/m
+k̄_usp   under_sleeper_pad_stiffness   under-sleeper pads per metre                     N/m^2
+k̄_m 2b  ballast_mat_stiffness         ballast mat per metre over the footprint         N/m^2
+D_sl    slab_*                        floating (or slab-track) slab beam term          N/m^2
+k̄_l     resilient_stiffness           resilient layer per metre                        N/m^2
+D_bs    base_slab_*                   base slab beam term                              N/m^2
+L_s     sleeper_length                sleeper length                                   m
+2b      footprint_width               width of the footprint on the soil               m
+w_sl    slab_width                    width of the floating slab                       m
+S_v     soil_vertical                 vertical soil stiffness of the footprint         N/m^2
+S_θ     soil_rocking                  rocking soil stiffness of the footprint          N m/m
+u_r     rail_symmetric                rail displacement, symmetric load                m²/N
+u_b     base_vertical                 footprint displacement, symmetric load           m²/N
+u_a     rail_antisymmetric            rail displacement, antisymmetric load            m²/N
+φ_b     base_rocking                  footprint rotation, antisymmetric load           rad m/N
+======  ============================  ===============================================  ===========
 
 (wavenumber-domain responses to a unit point force on each rail: the transform along y of a
-displacement [m] per [N] is in [m²/N]).
+displacement [m] per [N] is in [m²/N]; the stiffnesses k̄ + iωc̄ are complex).
 """
 
 from __future__ import annotations
@@ -48,9 +94,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from railvib.track_soil.sections import BallastedTrack, SlabTrack
+from railvib.track_soil.sections import BallastedTrack, FloatingSlabTrack, SlabTrack
 
-__all__ = ["TrackResponse", "track_response"]
+__all__ = ["Chains", "TrackResponse", "rigid_base_force", "track_parameters", "track_response"]
 
 
 class TrackResponse(NamedTuple):
@@ -63,92 +109,210 @@ class TrackResponse(NamedTuple):
     base_rocking: np.ndarray
 
 
-def ballasted_response(wavenumber, omega, *, rail_bending_stiffness, rail_mass_per_length,
-                       rail_loss_factor, half_gauge, pad_stiffness, pad_damping,
-                       sleeper_mass, sleeper_inertia, ballast_stiffness, ballast_damping,
-                       ballast_mass, sleeper_length, footprint_width,
-                       soil_vertical=None, soil_rocking=None) -> TrackResponse:
-    """Condensed ballasted-track equations; every stiffness, damping, mass and inertia is per
-    metre of track (smeared), arrays broadcast together. `soil_vertical` = None: rigid base."""
-    ky, w = np.asarray(wavenumber), np.asarray(omega)
-    w2 = w * w
-    d_r = rail_bending_stiffness * (1.0 + 1j * rail_loss_factor) * ky**4 - rail_mass_per_length * w2
-    k_p = pad_stiffness + 1j * w * pad_damping
-    k_b = ballast_stiffness + 1j * w * ballast_damping
-    m_s = sleeper_mass + 0.5 * ballast_mass
-    m_b = 0.5 * ballast_mass
-    j_s = sleeper_inertia + 0.5 * ballast_mass * sleeper_length**2 / 12.0
-    j_b = 0.5 * ballast_mass * footprint_width**2 / 12.0
-    k_bt = k_b * sleeper_length**2 / 12.0
-    a = half_gauge
+def _chain(d_r, k_p, arm, nodes, springs, ground):
+    """The rail on pads over a chain of nodes, condensed (module docstring): returns the rail
+    response and the motions of the free nodes, top to bottom (the last one is the footprint
+    on the soil; on a rigid base, `ground` None, the footprint is held and not among them).
+    `nodes` are the A_i, `springs` the κ_i between node i and i + 1 (one fewer)."""
+    above = [2.0 * k_p * arm * arm, *springs]
+    last = len(nodes) - 1 if ground is not None else len(nodes) - 2   # the lowest free node
+    if last < 0:                              # the only node is held: rail on its pads alone
+        return 1.0 / (d_r + k_p), []
+    q = [None] * (last + 1)
+    q[last] = (above[last] + nodes[last] + ground if ground is not None
+               else above[last] + springs[last] + nodes[last])
+    for i in range(last - 1, -1, -1):         # a few nodes: condense from the bottom up
+        q[i] = above[i] + springs[i] + nodes[i] - springs[i] * springs[i] / q[i + 1]
+    rail = 1.0 / (d_r + k_p - 2.0 * k_p * k_p * arm * arm / q[0])
+    motions = [2.0 * k_p * arm * rail / q[0]]
+    for i in range(last):
+        motions.append(springs[i] * motions[-1] / q[i + 1])
+    return rail, motions
+
+
+class Chains(NamedTuple):
+    """A cross-section as its two chains: the rail term D_r, the pad k̄_p, the lever arm a and
+    the ``(nodes, springs)`` of the symmetric (vertical) and antisymmetric (rocking) case."""
+
+    rail: np.ndarray
+    pad: np.ndarray
+    half_gauge: float
+    vertical: tuple[list, list]
+    rocking: tuple[list, list]
+
+
+def _response(chains: Chains, soil_vertical, soil_rocking) -> TrackResponse:
+    """Both load cases of a cross-section."""
+    d_r, k_p, half_gauge, vertical, rocking = chains
+    u_r, motions = _chain(d_r, k_p, 1.0, *vertical, soil_vertical)
+    u_a, rotations = _chain(d_r, k_p, half_gauge, *rocking, soil_rocking)
+    shape = np.broadcast(u_r, u_a).shape
     if soil_vertical is None:
-        q = 2.0 * k_p + k_b - m_s * w2
-        q_t = 2.0 * k_p * a * a + k_bt - j_s * w2
-    else:
-        s_b = k_b - m_b * w2 + soil_vertical
-        s_bt = k_bt - j_b * w2 + soil_rocking
-        q = 2.0 * k_p + k_b - m_s * w2 - k_b * k_b / s_b
-        q_t = 2.0 * k_p * a * a + k_bt - j_s * w2 - k_bt * k_bt / s_bt
-    u_r = 1.0 / (d_r + k_p - 2.0 * k_p * k_p / q)
-    u_a = 1.0 / (d_r + k_p - 2.0 * k_p * k_p * a * a / q_t)
-    if soil_vertical is None:
-        shape = np.broadcast(u_r, u_a).shape
         zero = np.zeros(shape, dtype=complex)
         return TrackResponse(np.broadcast_to(u_r, shape).copy(), zero,
-                             np.broadcast_to(u_a, shape).copy(), zero)
-    u_b = k_b * (2.0 * k_p * u_r / q) / s_b
-    phi_b = k_bt * (2.0 * k_p * a * u_a / q_t) / s_bt
-    return TrackResponse(u_r, u_b, u_a, phi_b)
+                             np.broadcast_to(u_a, shape).copy(), zero.copy())
+    return TrackResponse(u_r, motions[-1], u_a, rotations[-1])
 
 
-def slab_response(wavenumber, omega, *, rail_bending_stiffness, rail_mass_per_length,
-                  rail_loss_factor, half_gauge, pad_stiffness, pad_damping,
-                  slab_bending_stiffness, slab_mass_per_length, slab_loss_factor,
-                  slab_inertia, soil_vertical=None, soil_rocking=None) -> TrackResponse:
-    """Condensed slab-track equations (per metre of track). `soil_vertical` = None: the slab is
-    held by a rigid base, so only the rails on their pads move."""
+def _rail_term(ky, w2, rail_bending_stiffness, rail_loss_factor, rail_mass_per_length):
+    return rail_bending_stiffness * (1.0 + 1j * rail_loss_factor) * ky**4 - rail_mass_per_length * w2
+
+
+def ballasted_response(wavenumber, omega, *, soil_vertical=None, soil_rocking=None,
+                       **parameters) -> TrackResponse:
+    """Condensed ballasted-track equations (:func:`ballasted_chains` takes the `parameters`).
+    `soil_vertical` = None: rigid base (module docstring)."""
+    return _response(ballasted_chains(wavenumber, omega, **parameters), soil_vertical,
+                     soil_rocking)
+
+
+def ballasted_chains(wavenumber, omega, *, rail_bending_stiffness, rail_mass_per_length,
+                     rail_loss_factor, half_gauge, pad_stiffness, pad_damping,
+                     sleeper_mass, sleeper_inertia, ballast_stiffness, ballast_damping,
+                     ballast_mass, sleeper_length, footprint_width,
+                     under_sleeper_pad_stiffness=0.0, under_sleeper_pad_damping=0.0,
+                     ballast_mat_stiffness=0.0, ballast_mat_damping=0.0) -> Chains:
+    """The chains of a ballasted track; every stiffness, damping, mass and inertia is per
+    metre of track (smeared; the ballast mat already over the footprint width), arrays
+    broadcast together. Zero under-sleeper pad or mat stiffness: absent."""
     ky, w = np.asarray(wavenumber), np.asarray(omega)
     w2 = w * w
-    d_r = rail_bending_stiffness * (1.0 + 1j * rail_loss_factor) * ky**4 - rail_mass_per_length * w2
+    d_r = _rail_term(ky, w2, rail_bending_stiffness, rail_loss_factor, rail_mass_per_length)
     k_p = pad_stiffness + 1j * w * pad_damping
-    a = half_gauge
-    if soil_vertical is None:
-        u_r = 1.0 / (d_r + k_p)
-        zero = np.zeros(u_r.shape, dtype=complex)
-        return TrackResponse(u_r, zero, u_r.copy(), zero)
-    d_s = (slab_bending_stiffness * (1.0 + 1j * slab_loss_factor) * ky**4
-           - slab_mass_per_length * w2)
-    q = d_s + 2.0 * k_p + soil_vertical
-    q_t = 2.0 * k_p * a * a - slab_inertia * w2 + soil_rocking
-    u_r = 1.0 / (d_r + k_p - 2.0 * k_p * k_p / q)
-    u_a = 1.0 / (d_r + k_p - 2.0 * k_p * k_p * a * a / q_t)
-    return TrackResponse(u_r, 2.0 * k_p * u_r / q, u_a, 2.0 * k_p * a * u_a / q_t)
+    k_b = ballast_stiffness + 1j * w * ballast_damping
+    k_bt = k_b * sleeper_length**2 / 12.0
+    m_half, j_top = 0.5 * ballast_mass, 0.5 * ballast_mass * sleeper_length**2 / 12.0
+    j_bottom = 0.5 * ballast_mass * footprint_width**2 / 12.0
+    if under_sleeper_pad_stiffness > 0:       # the ballast top is a node under the pad
+        k_u = under_sleeper_pad_stiffness + 1j * w * under_sleeper_pad_damping
+        vertical = ([-sleeper_mass * w2, -m_half * w2, -m_half * w2], [k_u, k_b])
+        rocking = ([-sleeper_inertia * w2, -j_top * w2, -j_bottom * w2],
+                   [k_u * sleeper_length**2 / 12.0, k_bt])
+    else:                                     # the ballast top moves with the sleeper
+        m_s = sleeper_mass + m_half
+        j_s = sleeper_inertia + j_top
+        vertical = ([-m_s * w2, -m_half * w2], [k_b])
+        rocking = ([-j_s * w2, -j_bottom * w2], [k_bt])
+    if ballast_mat_stiffness > 0:             # a massless footprint under the mat
+        k_m = ballast_mat_stiffness + 1j * w * ballast_mat_damping
+        vertical[0].append(0.0)
+        vertical[1].append(k_m)
+        rocking[0].append(0.0)
+        rocking[1].append(k_m * footprint_width**2 / 12.0)
+    return Chains(d_r, k_p, half_gauge, vertical, rocking)
 
 
-def track_parameters(track: BallastedTrack | SlabTrack) -> dict[str, float]:
+def slab_response(wavenumber, omega, *, soil_vertical=None, soil_rocking=None,
+                  **parameters) -> TrackResponse:
+    """Condensed slab-track equations (:func:`slab_chains` takes the `parameters`).
+    `soil_vertical` = None: the slab is held by a rigid base, so only the rails on their pads
+    move."""
+    return _response(slab_chains(wavenumber, omega, **parameters), soil_vertical, soil_rocking)
+
+
+def slab_chains(wavenumber, omega, *, rail_bending_stiffness, rail_mass_per_length,
+                rail_loss_factor, half_gauge, pad_stiffness, pad_damping,
+                slab_bending_stiffness, slab_mass_per_length, slab_loss_factor,
+                slab_inertia) -> Chains:
+    """The chains of a slab track (per metre of track): the slab is the only node."""
+    ky, w = np.asarray(wavenumber), np.asarray(omega)
+    w2 = w * w
+    d_r = _rail_term(ky, w2, rail_bending_stiffness, rail_loss_factor, rail_mass_per_length)
+    k_p = pad_stiffness + 1j * w * pad_damping
+    d_s = slab_bending_stiffness * (1.0 + 1j * slab_loss_factor) * ky**4 - slab_mass_per_length * w2
+    return Chains(d_r, k_p, half_gauge, ([d_s], []), ([-slab_inertia * w2], []))
+
+
+def floating_slab_response(wavenumber, omega, *, soil_vertical=None, soil_rocking=None,
+                           **parameters) -> TrackResponse:
+    """Condensed floating-slab equations (:func:`floating_slab_chains` takes the
+    `parameters`). `soil_vertical` = None: rigid base, the base slab (or the layer's
+    underside) is held."""
+    return _response(floating_slab_chains(wavenumber, omega, **parameters), soil_vertical,
+                     soil_rocking)
+
+
+def floating_slab_chains(wavenumber, omega, *, rail_bending_stiffness, rail_mass_per_length,
+                         rail_loss_factor, half_gauge, pad_stiffness, pad_damping,
+                         slab_bending_stiffness, slab_mass_per_length, slab_loss_factor,
+                         slab_inertia, slab_width, resilient_stiffness, resilient_damping,
+                         base_slab_bending_stiffness=0.0, base_slab_mass_per_length=0.0,
+                         base_slab_loss_factor=0.0, base_slab_inertia=0.0) -> Chains:
+    """The chains of a floating slab track (per metre of track): rails, pads, floating slab,
+    resilient layer, then the base slab (zero bending stiffness: none, the layer rests on a
+    massless footprint on the soil)."""
+    ky, w = np.asarray(wavenumber), np.asarray(omega)
+    w2 = w * w
+    d_r = _rail_term(ky, w2, rail_bending_stiffness, rail_loss_factor, rail_mass_per_length)
+    k_p = pad_stiffness + 1j * w * pad_damping
+    k_l = resilient_stiffness + 1j * w * resilient_damping
+    d_sl = slab_bending_stiffness * (1.0 + 1j * slab_loss_factor) * ky**4 - slab_mass_per_length * w2
+    if base_slab_bending_stiffness > 0:
+        d_bs = (base_slab_bending_stiffness * (1.0 + 1j * base_slab_loss_factor) * ky**4
+                - base_slab_mass_per_length * w2)
+        below, below_rocking = d_bs, -base_slab_inertia * w2
+    else:
+        below, below_rocking = 0.0, 0.0
+    vertical = ([d_sl, below], [k_l])
+    rocking = ([-slab_inertia * w2, below_rocking], [k_l * slab_width**2 / 12.0])
+    return Chains(d_r, k_p, half_gauge, vertical, rocking)
+
+
+def track_parameters(track: BallastedTrack | SlabTrack | FloatingSlabTrack) -> dict[str, float]:
     """The smeared per-length parameters of `track`, as keyword arguments of the kernel."""
     common = {"rail_bending_stiffness": track.rail_bending_stiffness,
               "rail_mass_per_length": track.rail_mass_per_length,
               "rail_loss_factor": track.rail_loss_factor, "half_gauge": 0.5 * track.gauge,
               "pad_stiffness": track.pad_stiffness_per_length,
               "pad_damping": track.pad_damping_per_length}
-    if isinstance(track, SlabTrack):
-        return {**common, "slab_bending_stiffness": track.slab_bending_stiffness,
+    if isinstance(track, SlabTrack | FloatingSlabTrack):
+        slab = {**common, "slab_bending_stiffness": track.slab_bending_stiffness,
                 "slab_mass_per_length": track.slab_mass_per_length,
                 "slab_loss_factor": track.slab_loss_factor,
                 "slab_inertia": track.slab_inertia_per_length}
+        if isinstance(track, SlabTrack):
+            return slab
+        return {**slab, "slab_width": track.slab_width,
+                "resilient_stiffness": track.resilient_stiffness_per_length,
+                "resilient_damping": track.resilient_damping_per_length,
+                "base_slab_bending_stiffness": track.base_slab_bending_stiffness,
+                "base_slab_mass_per_length": track.base_slab_mass_per_length,
+                "base_slab_loss_factor": track.base_slab_loss_factor,
+                "base_slab_inertia": track.base_slab_inertia_per_length}
     return {**common, "sleeper_mass": track.sleeper_mass_per_length,
             "sleeper_inertia": track.sleeper_inertia_per_length,
             "ballast_stiffness": track.ballast_stiffness_per_length,
             "ballast_damping": track.ballast_damping_per_length,
             "ballast_mass": track.ballast_mass_per_length,
-            "sleeper_length": track.sleeper_length, "footprint_width": track.footprint_width}
+            "sleeper_length": track.sleeper_length, "footprint_width": track.footprint_width,
+            "under_sleeper_pad_stiffness": track.under_sleeper_pad_stiffness_per_length,
+            "under_sleeper_pad_damping": track.under_sleeper_pad_damping_per_length,
+            "ballast_mat_stiffness": track.ballast_mat_stiffness_per_length,
+            "ballast_mat_damping": track.ballast_mat_damping_per_length}
 
 
-def track_response(track: BallastedTrack | SlabTrack, wavenumber, omega, soil_vertical=None,
-                   soil_rocking=None) -> TrackResponse:
+CHAINS = {BallastedTrack: ballasted_chains, SlabTrack: slab_chains,
+          FloatingSlabTrack: floating_slab_chains}
+"""The cross-section chains of each track class."""
+
+
+def track_response(track: BallastedTrack | SlabTrack | FloatingSlabTrack, wavenumber, omega,
+                   soil_vertical=None, soil_rocking=None) -> TrackResponse:
     """Responses of `track` at wavenumbers k_y [rad/m] and angular frequencies ω [rad/s]
     (broadcast), on the soil stiffnesses S_v [N/m^2], S_θ [N m/m] or on a rigid base (None)."""
-    kernel = slab_response if isinstance(track, SlabTrack) else ballasted_response
-    return kernel(wavenumber, omega, **track_parameters(track), soil_vertical=soil_vertical,
-                  soil_rocking=soil_rocking)
+    chains = CHAINS[type(track)](wavenumber, omega, **track_parameters(track))
+    return _response(chains, soil_vertical, soil_rocking)
+
+
+def rigid_base_force(track: BallastedTrack | SlabTrack | FloatingSlabTrack, wavenumber,
+                     omega) -> np.ndarray:
+    """Vertical force per metre that `track` on a rigid base puts on the base, per unit force
+    on each rail, symmetric load (the transform along y: dimensionless), broadcast shape of
+    k_y [rad/m] and ω [rad/s]: κ u of the spring onto the held footprint (the pads, for a slab
+    track). At k_y = 0 it is the total force on the base of a point load on each rail."""
+    d_r, k_p, _, (nodes, springs), _ = CHAINS[type(track)](wavenumber, omega,
+                                                           **track_parameters(track))
+    rail, motions = _chain(d_r, k_p, 1.0, nodes, springs, None)
+    if not motions:
+        return 2.0 * k_p * rail
+    return springs[len(motions) - 1] * motions[-1]

@@ -99,7 +99,8 @@ def transfer_mobility_wavenumber(track, soil, frequency, receivers, wavenumber, 
     Parameters
     ----------
     track
-        A :class:`~railvib.track_soil.BallastedTrack` or :class:`~railvib.track_soil.SlabTrack`.
+        A :class:`~railvib.track_soil.BallastedTrack`, :class:`~railvib.track_soil.SlabTrack`
+        or :class:`~railvib.track_soil.FloatingSlabTrack`.
     soil
         The :class:`railvib.soil.SoilProfile` (damping ratios >= 0.005).
     frequency
@@ -111,7 +112,8 @@ def transfer_mobility_wavenumber(track, soil, frequency, receivers, wavenumber, 
     wavenumber
         k_y [rad/m], shape (n_wavenumber,), uniform and increasing from 0.
     load
-        "both_rails" (a unit force on each rail) or "one_rail" (on the rail at x = +gauge/2).
+        "both_rails" (a unit force on each rail), "one_rail" (on the rail at x = +gauge/2) or
+        "antisymmetric" (+1 on the rail at x = +gauge/2, −1 on the other).
     n_element
         Interface elements (even); default per frequency as for
         :func:`~railvib.track_soil.transfer_mobility`.

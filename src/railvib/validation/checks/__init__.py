@@ -7,5 +7,6 @@ from railvib.validation.checks import (  # noqa: F401
     propagation,
     soil,
     track_soil,
+    track_soil_sections,
     vehicle,
 )

@@ -103,7 +103,10 @@ def floating_slab_transmissibility() -> CheckResult:
     loss_two_mass = 20.0 * np.log10(np.abs(two_mass[0]) / np.abs(two_mass[1]))
     slope, slope_ref, slope_mass_spring = (_slope(v, frequency, 4 * f0, 8 * f0)
                                            for v in (loss, loss_two_mass, loss_ref))
-    rows = [compare("resonance: peak of |T| (2.5D, k_y = 0) against f0 = √(k̄/m)/2π",
+    rows = [compare_curve("max relative error of the transmissibility against the two-mass "
+                          "isolator (rails on their pads on the slab), 2–400 Hz", two_mass[1],
+                          computed, 1e-9),
+            compare("resonance: peak of |T| (2.5D, k_y = 0) against f0 = √(k̄/m)/2π",
                     f0, peak[0] if peak.size == 1 else np.nan, 1e-2, "Hz"),
             compare("|T| = 1 (insertion loss 0 dB) against √2 f0", np.sqrt(2.0) * f0,
                     crossing, 1e-2, "Hz"),
@@ -135,6 +138,8 @@ def floating_slab_transmissibility() -> CheckResult:
                      role="reference"),
                *curves(frequency, loss_ref, loss, reference_label="mass on a spring")),
               xscale="log")),
+        "1e-9 against the two-mass isolator: the k_y = 0 section equation and the hand-"
+        "derived two-mass formula differ by rounding only. "
         "1 % on the two frequencies (the issue's bar): the closed form lets the rails move with "
         "the slab, the 2.5D section has them on their pads (a 2-degree-of-freedom system whose "
         "lower mode is 0.03 % below f0, with damping a few 0.1 %). 0.5 dB on the insertion "

@@ -3,13 +3,16 @@
 (Green's-function tables, k_x grids, interface flexibility, solve, track equations, radiated
 field and the rest of the k_y integration), the peak memory of the whole computation
 (tracemalloc, numpy buffers included), and the wavenumber-domain mobilities of the moving
-source on a 500 k_y x 20 frequency grid."""
+source on a 500 k_y x 20 frequency grid; and the transfer mobilities of every track type (the
+same soil, receivers and frequencies, no cache), with their time relative to the ballasted
+track's and the k_y integrand evaluations per frequency."""
 
 from __future__ import annotations
 
 import sys
 import tempfile
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +33,9 @@ from railvib.track_soil import (
 )
 
 FREQUENCY = np.linspace(1.0, 250.0, 200)
+TRACK_TYPES = ("ballasted_tram_54e1", "ballasted_tram_54e1_usp", "ballasted_tram_54e1_mat",
+               "slab_metro", "embedded_tram_grooved", "floating_slab_tram")
+"""The track presets of the by-type rows; the first is the reference of the time ratio."""
 RECEIVERS = np.array([[x, 0.0, 0.0] for x in (2.0, 4.0, 8.0, 12.0, 16.0, 32.0)])
 
 
@@ -62,6 +68,54 @@ class _Stages:
     def restore(self):
         for module, name, original in self._patched:
             setattr(module, name, original)
+
+
+def _evaluations_per_frequency(track, soil) -> float:
+    """Mean k_y integrand evaluations per frequency of one transfer-mobility run."""
+    counts = []
+    original = mobility.integrate_adaptive
+
+    def counted(*args, **kwargs):
+        result = original(*args, **kwargs)
+        counts.append(result.n_evaluation)
+        return result
+
+    mobility.integrate_adaptive = counted
+    try:
+        transfer_mobility_dataset(track, soil, FREQUENCY, RECEIVERS)
+    finally:
+        mobility.integrate_adaptive = original
+    return float(np.concatenate(counts).mean())
+
+
+def _best_wall(function, repeat) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def by_track_type(soil, repeat=1) -> list[dict]:
+    """Rows of the transfer mobilities of each preset of :data:`TRACK_TYPES`: best wall time
+    of `repeat` runs, its ratio to the first preset's, and the k_y integrand evaluations per
+    frequency."""
+    size = f"{RECEIVERS.shape[0]} receivers x {FREQUENCY.size} frequencies, 3 layers"
+    rows, reference = [], None
+    for name in TRACK_TYPES:
+        track = track_from_values(preset_values("track", name))
+        transfer_mobility_dataset(track, soil, FREQUENCY[:3], RECEIVERS[:2])  # compile, grids
+        wall = _best_wall(partial(transfer_mobility_dataset, track, soil, FREQUENCY, RECEIVERS),
+                          repeat)
+        reference = reference or wall
+        rows.append({"stage": f"transfer mobilities, {name}", "size": size, "wall_s": wall,
+                     "throughput": wall / reference, "unit": "x ballasted time",
+                     "peak_mb": None})
+        rows.append({"stage": f"  k_y evaluations per frequency, {name}", "size": size,
+                     "wall_s": 0.0, "throughput": _evaluations_per_frequency(track, soil),
+                     "unit": "evaluations", "peak_mb": None})
+    return rows
 
 
 def run() -> list[dict]:
@@ -124,4 +178,5 @@ def run() -> list[dict]:
                          f"{few.size} frequencies",
                  "wall_s": wall, "throughput": n_pairs / wall, "unit": "(k_y, f) pairs/s",
                  "peak_mb": peak})
+    rows += by_track_type(soil)
     return rows

@@ -53,6 +53,44 @@ def test_library_lists_presets_one_line_each():
         assert name in result.stdout
 
 
+def test_library_lists_every_track_type_and_every_track_preset():
+    from railvib.scenario import preset_names
+    from railvib.track_soil import TRACK_TYPES
+
+    result = runner.invoke(app, ["library", "--kind", "track"])
+    assert result.exit_code == 0
+    lines = result.stdout.splitlines()
+    for name in TRACK_TYPES:
+        line = next(line for line in lines if line.split()[:2] == ["type", name])
+        assert len(line.split()) > 4                     # with a description
+    for name in preset_names("track"):
+        assert any(line.split()[:2] == ["track", name] for line in lines)
+    assert "type" in runner.invoke(app, ["library"]).stdout.split()
+    assert "type" not in runner.invoke(app, ["library", "--kind", "soil"]).stdout.split()
+
+
+def test_init_documents_every_field_of_every_track_type_with_its_unit(tmp_path):
+    from dataclasses import fields
+
+    from railvib.quantities import quantity_of
+    from railvib.track_soil import TRACK_TYPES
+
+    path = tmp_path / "site.toml"
+    assert runner.invoke(app, ["init", str(path)]).exit_code == 0
+    text = path.read_text()
+    for cls in TRACK_TYPES.values():
+        for field in fields(cls):
+            unit = quantity_of(cls, field.name).unit
+            documented = [line for line in text.splitlines()
+                          if line.startswith(f"#     {field.name}: ")]
+            if not documented:                            # the default ballasted track's own
+                lines = text.splitlines()
+                at = next(i for i, line in enumerate(lines)
+                          if line.startswith((f"# {field.name} =", f"{field.name} =")))
+                documented = [lines[at - 1]]
+            assert documented[0].endswith(f"[{unit}]"), (cls.__name__, field.name)
+
+
 def test_library_shows_one_preset_with_provenance():
     result = runner.invoke(app, ["library", "ballasted_tram_54e1"])
     assert result.exit_code == 0

@@ -54,11 +54,15 @@ def library(
     name: Annotated[str | None, typer.Argument(help="Show the values of this preset.")] = None,
     kind: Annotated[str | None, typer.Option(help="vehicle, track or soil.")] = None,
 ) -> None:
-    """List the presets of the built-in library, one line each, or show one."""
+    """List the track types and the presets of the built-in library, one line each, or show one
+    preset."""
     from railvib.scenario import presets
+    from railvib.scenario.track import track_types
 
     if name is None:
         entries = presets.library(kind)
+        if kind in (None, "track"):
+            entries = [("type", t, description) for t, description in track_types()] + entries
         width = max(len(n) for _, n, _ in entries)
         for k, n, description in entries:
             typer.echo(f"{k:<8} {n:<{width}}  {description}")

@@ -15,6 +15,7 @@ from pydantic import BaseModel
 
 from railvib.scenario.defects import DEFECT_TYPES
 from railvib.scenario.loading import default_scenario_text, scenario_from_dict
+from railvib.scenario.track import TRACK_SECTIONS, track_types, type_fields
 
 HEADER = """\
 # railvib scenario file (TOML). Units are SI; each field's unit is in brackets.
@@ -68,6 +69,13 @@ def scenario_template() -> str:
     text += _lines(track, resolved["track"], active={"preset"}, skip=("foundation",))
     text += ["# [track.foundation]   explicit lumped foundation: mass, stiffness, damping,",
              "#                      coupling_stiffness, coupling_damping (fitted when absent)"]
+    text += ["# Other track types (type = ...) and their fields beyond the rails and pads above;",
+             "# `railvib library --kind track` lists their presets:"]
+    for tag, description in track_types():
+        if tag != resolved["track"]["type"]:
+            section = TRACK_SECTIONS[tag]
+            text += [f"#   type = \"{tag}\": {description}"]
+            text += [f"#     {name}: {_describe(section, name)}" for name in type_fields(tag)]
 
     soil = type(scenario.soil)
     layer = soil.model_fields["layers"].annotation.__args__[0]

@@ -74,7 +74,8 @@ class _RailFields(Section):
 
 
 class BallastedTrackSection(_RailFields):
-    """Rails on pads on rigid sleepers on a ballast bed, on the soil."""
+    """Rails on pads on rigid sleepers on a ballast bed on the soil, optionally with
+    under-sleeper pads (between sleeper and ballast) and a ballast mat (under the ballast)."""
 
     type: Literal["ballasted"] = Field(description="track type")
     sleeper_mass: float = declared(BallastedTrack, "sleeper_mass")
@@ -128,3 +129,20 @@ class FloatingSlabTrackSection(_RailFields):
 
 TrackSection = Annotated[BallastedTrackSection | SlabTrackSection | FloatingSlabTrackSection,
                          Field(discriminator="type")]
+
+TRACK_SECTIONS = {"ballasted": BallastedTrackSection, "slab": SlabTrackSection,
+                  "floating_slab": FloatingSlabTrackSection}
+"""The scenario section of each track ``type`` (the keys of
+:data:`railvib.track_soil.TRACK_TYPES`)."""
+
+
+def track_types() -> list[tuple[str, str]]:
+    """``(type, one-line description)`` of every track type, in the order of
+    :data:`TRACK_SECTIONS`."""
+    return [(name, " ".join(section.__doc__.split())) for name, section in TRACK_SECTIONS.items()]
+
+
+def type_fields(name: str) -> list[str]:
+    """The fields of track type `name` beyond those every track has (rails and pads)."""
+    common = set(_RailFields.model_fields)
+    return [f for f in TRACK_SECTIONS[name].model_fields if f not in common and f != "type"]

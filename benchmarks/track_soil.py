@@ -12,7 +12,6 @@ from __future__ import annotations
 import sys
 import tempfile
 import time
-from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -88,29 +87,25 @@ def _evaluations_per_frequency(track, soil) -> float:
     return float(np.concatenate(counts).mean())
 
 
-def _best_wall(function, repeat) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        best = min(best, time.perf_counter() - start)
-    return best
-
-
-def by_track_type(soil, repeat=1) -> list[dict]:
+def by_track_type(soil, repeat=3) -> list[dict]:
     """Rows of the transfer mobilities of each preset of :data:`TRACK_TYPES`: best wall time
-    of `repeat` runs, its ratio to the first preset's, and the k_y integrand evaluations per
-    frequency."""
+    of `repeat` rounds (each round runs every preset once, so a change of the machine's load
+    falls on all of them alike), its ratio to the first preset's, and the k_y integrand
+    evaluations per frequency."""
     size = f"{RECEIVERS.shape[0]} receivers x {FREQUENCY.size} frequencies, 3 layers"
-    rows, reference = [], None
-    for name in TRACK_TYPES:
-        track = track_from_values(preset_values("track", name))
+    tracks = {name: track_from_values(preset_values("track", name)) for name in TRACK_TYPES}
+    for track in tracks.values():
         transfer_mobility_dataset(track, soil, FREQUENCY[:3], RECEIVERS[:2])  # compile, grids
-        wall = _best_wall(partial(transfer_mobility_dataset, track, soil, FREQUENCY, RECEIVERS),
-                          repeat)
-        reference = reference or wall
-        rows.append({"stage": f"transfer mobilities, {name}", "size": size, "wall_s": wall,
-                     "throughput": wall / reference, "unit": "x ballasted time",
+    best = dict.fromkeys(tracks, float("inf"))
+    for _ in range(repeat):
+        for name, track in tracks.items():
+            start = time.perf_counter()
+            transfer_mobility_dataset(track, soil, FREQUENCY, RECEIVERS)
+            best[name] = min(best[name], time.perf_counter() - start)
+    rows = []
+    for name, track in tracks.items():
+        rows.append({"stage": f"transfer mobilities, {name}", "size": size, "wall_s": best[name],
+                     "throughput": best[name] / best[TRACK_TYPES[0]], "unit": "x ballasted time",
                      "peak_mb": None})
         rows.append({"stage": f"  k_y evaluations per frequency, {name}", "size": size,
                      "wall_s": 0.0, "throughput": _evaluations_per_frequency(track, soil),

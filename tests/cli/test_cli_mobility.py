@@ -95,3 +95,21 @@ def test_track_mobility_without_distances_starts_beyond_the_footprint(tmp_path):
     assert result.exit_code == 0, result.stderr
     x = read_results(tmp_path / "mobility.nc")["receiver_x"].values
     np.testing.assert_allclose(x, 1.35 + np.array([1.0, 2.0, 4.0, 8.0, 16.0, 32.0]), rtol=1e-15)
+
+
+def test_mobility_of_every_new_track_type(tmp_path, brussels_soil):
+    """The issue's command, railvib mobility --track floating_slab_tram --soil brussels (here at
+    two frequencies), and the other new presets: the table, and the same numbers as the API."""
+    from railvib.track_soil import track_from_values, transfer_mobility_dataset
+
+    for name in ("floating_slab_tram", "slab_metro", "ballasted_tram_54e1_usp",
+                 "ballasted_tram_54e1_mat"):
+        out = tmp_path / name
+        result = runner.invoke(app, ["mobility", "--track", name, "--soil", "brussels",
+                                     "--distance", "8", "--frequency", "10,40", "-o", str(out)])
+        assert result.exit_code == 0, (name, result.stderr)
+        assert "|receptance| [m/N]" in result.stdout
+        track = track_from_values(preset_values("track", name))
+        expected = transfer_mobility_dataset(track, brussels_soil, [10.0, 40.0], [[8.0, 0.0, 0.0]])
+        np.testing.assert_array_equal(read_results(out / "mobility.nc")["mobility"].values,
+                                      expected["mobility"].values)

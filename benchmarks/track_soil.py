@@ -90,22 +90,29 @@ def _evaluations_per_frequency(track, soil) -> float:
 def by_track_type(soil, repeat=3) -> list[dict]:
     """Rows of the transfer mobilities of each preset of :data:`TRACK_TYPES`: best wall time
     of `repeat` rounds (each round runs every preset once, so a change of the machine's load
-    falls on all of them alike), its ratio to the first preset's, and the k_y integrand
-    evaluations per frequency."""
+    falls on all of them alike) and its ratio to the first preset's; the same for the CPU time
+    of the process (all threads: the work, less sensitive to other processes on the machine);
+    and the k_y integrand evaluations per frequency (the work of the adaptive integral, which
+    does not depend on the load at all)."""
     size = f"{RECEIVERS.shape[0]} receivers x {FREQUENCY.size} frequencies, 3 layers"
     tracks = {name: track_from_values(preset_values("track", name)) for name in TRACK_TYPES}
     for track in tracks.values():
         transfer_mobility_dataset(track, soil, FREQUENCY[:3], RECEIVERS[:2])  # compile, grids
     best = dict.fromkeys(tracks, float("inf"))
+    cpu = dict.fromkeys(tracks, float("inf"))
     for _ in range(repeat):
         for name, track in tracks.items():
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             transfer_mobility_dataset(track, soil, FREQUENCY, RECEIVERS)
             best[name] = min(best[name], time.perf_counter() - start)
+            cpu[name] = min(cpu[name], time.process_time() - start_cpu)
     rows = []
     for name, track in tracks.items():
         rows.append({"stage": f"transfer mobilities, {name}", "size": size, "wall_s": best[name],
                      "throughput": best[name] / best[TRACK_TYPES[0]], "unit": "x ballasted time",
+                     "peak_mb": None})
+        rows.append({"stage": f"  CPU time, {name}", "size": size, "wall_s": cpu[name],
+                     "throughput": cpu[name] / cpu[TRACK_TYPES[0]], "unit": "x ballasted CPU",
                      "peak_mb": None})
         rows.append({"stage": f"  k_y evaluations per frequency, {name}", "size": size,
                      "wall_s": 0.0, "throughput": _evaluations_per_frequency(track, soil),

@@ -27,17 +27,15 @@ is the limit S → ∞ for every type: the footprint node n is held (u_n = φ_n 
 ends at node n − 1 (Q_{n−1} = κ_{n−2} + κ_{n−1} + A_{n−1}); what sits on the footprint still
 moves on its springs.
 
-The chains (symmetric case; the rocking terms in the line below each):
+The chains, top to bottom (node A_i · spring κ_i · node …; symmetric case) and the node a
+rigid base holds::
 
-===============  =============================================================  ==============
-track            nodes (A_i) and springs (κ_i), top to bottom                    rigid base holds
-===============  =============================================================  ==============
-ballasted        sleeper −(m̄_s + m̄_b/2)ω² · k̄_b · ballast bottom −m̄_b ω²/2       ballast bottom
- + USP           sleeper −m̄_s ω² · k̄_usp · ballast top −m̄_b ω²/2 · k̄_b · bottom
- + ballast mat   … · ballast bottom −m̄_b ω²/2 · k̄_m 2b · footprint 0 (massless)    mat underside
-slab             slab D_s (on the soil itself)                                  the slab
-floating slab    slab D_sl · k̄_l · base slab D_bs (or footprint 0, no base)      base slab
-===============  =============================================================  ==============
+    ballasted       sleeper −(m̄_s + m̄_b/2)ω² · k̄_b · ballast bottom −(m̄_b/2)ω²     bottom held
+    ballasted, USP  sleeper −m̄_s ω² · k̄_usp · ballast top −(m̄_b/2)ω² · k̄_b ·
+                    ballast bottom −(m̄_b/2)ω²                                       bottom held
+    ballasted, mat  … · ballast bottom −(m̄_b/2)ω² · k̄_m 2b · footprint 0 (massless)  footprint held
+    slab            slab D_s, the footprint itself                                  slab held
+    floating slab   slab D_sl · k̄_l · base slab D_bs (no base slab: footprint 0)    base held
 
 Rocking: the sleeper J̄_s (+ m̄_b L_s²/24 without USP), the ballast springs spread evenly under
 the sleeper (κ = k̄_b L_s²/12, the USP the same, k̄_usp L_s²/12), the ballast top and bottom

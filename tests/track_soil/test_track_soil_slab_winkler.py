@@ -4,6 +4,8 @@ characteristic polynomial (numpy.roots), an independent inverse transform."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -43,8 +45,6 @@ def test_the_residue_reference_sees_a_one_percent_pad_change():
     track = track_from_values(preset_values("track", "slab_metro"))
     s_v = np.full(FREQUENCY.size, 1.5e8 + 0j)
     s_theta = s_v * track.slab_width**2 / 12
-    import dataclasses
-
     stiffer = dataclasses.replace(track, pad_stiffness=1.01 * track.pad_stiffness)
     a = two_beam_reference(track, FREQUENCY, s_v, s_theta, load="both_rails")
     b = winkler_receptance(stiffer, FREQUENCY, s_v, s_theta, load="both_rails")

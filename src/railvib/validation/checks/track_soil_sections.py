@@ -12,7 +12,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from railvib.scenario import preset_values
-from railvib.track_soil import track_from_values, transfer_mobility_dataset
+from railvib.track_soil import track_from_values, track_receptance, transfer_mobility_dataset
 from railvib.track_soil.coupled import initial_edges
 from railvib.track_soil.quadrature import integrate_adaptive
 from railvib.track_soil.track_model import rigid_base_force, track_parameters, track_response
@@ -213,8 +213,6 @@ def slab_on_winkler() -> CheckResult:
         for load in ("both_rails", "one_rail"):
             reference = two_beam_reference(track, frequency, s_v, s_theta, load=load)
             if label.endswith("rigid base"):
-                from railvib.track_soil import track_receptance
-
                 computed = track_receptance(track, None, frequency, load=load, tolerance=1e-9)
             else:
                 computed = winkler_receptance(track, frequency, s_v, s_theta, load=load)

@@ -3,7 +3,9 @@
 (Green's-function tables, k_x grids, interface flexibility, solve, track equations, radiated
 field and the rest of the k_y integration), the peak memory of the whole computation
 (tracemalloc, numpy buffers included), and the wavenumber-domain mobilities of the moving
-source on a 500 k_y x 20 frequency grid."""
+source on a 500 k_y x 20 frequency grid; and the transfer mobilities of every track type (the
+same soil, receivers and frequencies, no cache), with their time relative to the ballasted
+track's and the k_y integrand evaluations per frequency."""
 
 from __future__ import annotations
 
@@ -30,6 +32,9 @@ from railvib.track_soil import (
 )
 
 FREQUENCY = np.linspace(1.0, 250.0, 200)
+TRACK_TYPES = ("ballasted_tram_54e1", "ballasted_tram_54e1_usp", "ballasted_tram_54e1_mat",
+               "slab_metro", "embedded_tram_grooved", "floating_slab_tram")
+"""The track presets of the by-type rows; the first is the reference of the time ratio."""
 RECEIVERS = np.array([[x, 0.0, 0.0] for x in (2.0, 4.0, 8.0, 12.0, 16.0, 32.0)])
 
 
@@ -62,6 +67,57 @@ class _Stages:
     def restore(self):
         for module, name, original in self._patched:
             setattr(module, name, original)
+
+
+def _evaluations_per_frequency(track, soil) -> float:
+    """Mean k_y integrand evaluations per frequency of one transfer-mobility run."""
+    counts = []
+    original = mobility.integrate_adaptive
+
+    def counted(*args, **kwargs):
+        result = original(*args, **kwargs)
+        counts.append(result.n_evaluation)
+        return result
+
+    mobility.integrate_adaptive = counted
+    try:
+        transfer_mobility_dataset(track, soil, FREQUENCY, RECEIVERS)
+    finally:
+        mobility.integrate_adaptive = original
+    return float(np.concatenate(counts).mean())
+
+
+def by_track_type(soil, repeat=3) -> list[dict]:
+    """Rows of the transfer mobilities of each preset of :data:`TRACK_TYPES`: best wall time
+    of `repeat` rounds (each round runs every preset once, so a change of the machine's load
+    falls on all of them alike) and its ratio to the first preset's; the same for the CPU time
+    of the process (all threads: the work, less sensitive to other processes on the machine);
+    and the k_y integrand evaluations per frequency (the work of the adaptive integral, which
+    does not depend on the load at all)."""
+    size = f"{RECEIVERS.shape[0]} receivers x {FREQUENCY.size} frequencies, 3 layers"
+    tracks = {name: track_from_values(preset_values("track", name)) for name in TRACK_TYPES}
+    for track in tracks.values():
+        transfer_mobility_dataset(track, soil, FREQUENCY[:3], RECEIVERS[:2])  # compile, grids
+    best = dict.fromkeys(tracks, float("inf"))
+    cpu = dict.fromkeys(tracks, float("inf"))
+    for _ in range(repeat):
+        for name, track in tracks.items():
+            start, start_cpu = time.perf_counter(), time.process_time()
+            transfer_mobility_dataset(track, soil, FREQUENCY, RECEIVERS)
+            best[name] = min(best[name], time.perf_counter() - start)
+            cpu[name] = min(cpu[name], time.process_time() - start_cpu)
+    rows = []
+    for name, track in tracks.items():
+        rows.append({"stage": f"transfer mobilities, {name}", "size": size, "wall_s": best[name],
+                     "throughput": best[name] / best[TRACK_TYPES[0]], "unit": "x ballasted time",
+                     "peak_mb": None})
+        rows.append({"stage": f"  CPU time, {name}", "size": size, "wall_s": cpu[name],
+                     "throughput": cpu[name] / cpu[TRACK_TYPES[0]], "unit": "x ballasted CPU",
+                     "peak_mb": None})
+        rows.append({"stage": f"  k_y evaluations per frequency, {name}", "size": size,
+                     "wall_s": 0.0, "throughput": _evaluations_per_frequency(track, soil),
+                     "unit": "evaluations", "peak_mb": None})
+    return rows
 
 
 def run() -> list[dict]:
@@ -124,4 +180,5 @@ def run() -> list[dict]:
                          f"{few.size} frequencies",
                  "wall_s": wall, "throughput": n_pairs / wall, "unit": "(k_y, f) pairs/s",
                  "peak_mb": peak})
+    rows += by_track_type(soil)
     return rows

@@ -67,32 +67,15 @@ def response_2p5d(track, frequency):
 
 
 def smeared_chain(one_rail, frequency):
-    """The one-rail track with every support smeared per metre (d the support spacing), solved
-    in k_y and integrated: rail, slab and base slab beams coupled by the pads and the resilient
-    layer, or the rail on the ballasted chain (sleeper, under-sleeper pad, ballast, mat and
-    their masses, in series to the base, in closed form)."""
+    """The one-rail slab track with every support smeared per metre (d the support spacing),
+    solved in k_y and integrated: rail, slab and base slab beams coupled by the pads and the
+    resilient layer, on the base."""
     o, d = one_rail, one_rail.support_spacing
     out = []
     for f in frequency:
         w = 2 * np.pi * f
         base = winkler_base(w, d) / 2                        # one rail
         kp = (o.pad_stiffness + 1j * w * o.pad_damping) / d
-        if o.kind == "ballasted":
-            def series(k, z):
-                return k * z / (k + z)
-            z = base - o.ballast_mass / d * w**2 if o.ballast_mat_stiffness == 0 else (
-                series((o.ballast_mat_stiffness + 1j * w * o.ballast_mat_damping) / d, base)
-                - o.ballast_mass / d * w**2)
-            z = series((o.ballast_stiffness + 1j * w * o.ballast_damping) / d, z)
-            if o.under_sleeper_pad_stiffness > 0:
-                z = series((o.under_sleeper_pad_stiffness + 1j * w * o.under_sleeper_pad_damping)
-                           / d, z)
-            z = series(kp, z - o.sleeper_mass / d * w**2)
-            ei = o.rail_bending_stiffness * (1 + 1j * o.rail_loss_factor * w / (2 * np.pi * 100))
-            out.append(winkler_receptance(bending_stiffness=ei,
-                                          dynamic_stiffness=z - o.rail_mass_per_length * w**2))
-            continue
-
         def beam(b, k, w=w):
             return bending(b.bending_stiffness, b.mass_per_length, b.loss_factor, k, w)
 
@@ -150,16 +133,22 @@ def test_zero_optional_fields_give_the_plain_ballasted_track_entry_by_entry():
 
 
 def test_stiff_under_sleeper_pads_and_mats_give_the_track_without_them():
-    """A stiff pad or mat is a rigid joint: the massless node under the pad and the ballast mass
-    on the mat join the chain without them (continuity of the chosen layout)."""
+    """A stiff pad or mat is a rigid joint: the chain is the one without them, with the
+    ballast mass split half on the sleeper and half on the foundation mass as the 2.5D model
+    has it (the plain chain lumps it all on the foundation mass)."""
     plain = dataclasses.replace(track_preset("ballasted_tram_54e1"), ballast_mass=80.0)
     stiff = dataclasses.replace(plain, under_sleeper_pad_stiffness=1e6 * plain.ballast_stiffness,
                                 ballast_mat_stiffness=1e6 * plain.ballast_stiffness
                                 / (plain.footprint_width * plain.sleeper_spacing))
-    reference = lumped_receptance(plain, STIFF, [*FREQUENCIES, 80.0])
+    one = OneRailTrack.from_track(plain)
+    split = dataclasses.replace(one, sleeper_mass=one.sleeper_mass + one.ballast_mass / 2,
+                                ballast_mass=one.ballast_mass / 2)
+    frequency = [*FREQUENCIES, 80.0]
     # springs 1e6 times the ballast leave 1e-6 of their compliance in the series chain
-    np.testing.assert_allclose(lumped_receptance(stiff, STIFF, [*FREQUENCIES, 80.0]), reference,
-                               rtol=1e-5)
+    np.testing.assert_allclose(lumped_receptance(stiff, STIFF, frequency),
+                               lumped_receptance(split, STIFF, frequency), rtol=1e-5)
+    assert not np.allclose(lumped_receptance(one, STIFF, [80.0]),
+                           lumped_receptance(split, STIFF, [80.0]), rtol=1e-3, atol=0)
 
 
 def test_one_rail_share_of_each_type():
@@ -283,9 +272,7 @@ def test_lumped_receptance_of_ballasted_track_matches_the_2p5d_equations():
 
 @pytest.mark.parametrize("name", ["ballasted_tram_54e1_usp", "ballasted_tram_54e1_mat",
                                   "floating_slab_tram", "floating_slab_on_soil"])
-def test_lumped_receptance_matches_the_smeared_cross_section(name):
-    """The types the 2.5D equations do not carry yet (under-sleeper pads, mats, floating
-    slabs): against the same cross-section smeared, written in the test (track_references)."""
+def test_lumped_receptance_of_pads_mats_and_floating_slabs_matches_the_2p5d_equations(name):
     track = floating_slab_on_soil() if name == "floating_slab_on_soil" else track_preset(name)
     if name.startswith("ballasted"):
         track = dataclasses.replace(track, ballast_mass=80.0)   # where the ballast mass sits
@@ -293,16 +280,18 @@ def test_lumped_receptance_matches_the_smeared_cross_section(name):
                                   else True)
     frequency = FREQUENCIES if one.kind == "ballasted" else BELOW_SLAB_RESONANCE
     lumped = lumped_receptance(one, STIFF, frequency)
-    reference = smeared_chain(one, frequency)
+    reference = response_2p5d(without_loss(track), frequency)
     if one.kind == "ballasted":
         k = series(one.pad_stiffness, one.under_sleeper_pad_stiffness or np.inf,
                    one.ballast_stiffness, one.ballast_mat_stiffness or np.inf,
                    STIFF.stiffness / 2)
         reference = reference * discrete_ratio(one, k)
-        # discrete sleepers against smeared, by their static ratio: 3e-4 left below 20 Hz
-        tolerance = 1e-3
+        # discrete sleepers against smeared, by their static ratio (0.996, 0.997), which holds
+        # to 3e-4 below 20 Hz; the rail damping laws differ by 1e-3 in phase at 0.5 Hz: 2e-3
+        tolerance = 2e-3
     else:
         # pads spread along the rail; the resilient layer and foundation at the fastenings
-        # under the slab (β d < 0.3): 1e-4 measured below the slab resonance
+        # under the slab (β d < 0.3); the loss factors at 0, the mat's damping viscous in both:
+        # 1e-4 measured below the slab resonance, 1e-3 asserted
         tolerance = 1e-3
     np.testing.assert_allclose(lumped, reference, rtol=tolerance)

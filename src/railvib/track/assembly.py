@@ -7,9 +7,12 @@ Rail: Euler-Bernoulli elements (:mod:`.beam`), ``elements_per_bay`` per support 
 sleeper or fastening spacing d), free ends. At every support node the rail rests on a pad
 (k_p, d_p) on the support below (one-rail values, :class:`.OneRailTrack`):
 
-- ballasted: half a sleeper (m_s), [a massless node under the under-sleeper pad (k_u, d_u)],
-  half the ballast (k_b, d_b), [a node carrying the ballast mass on the ballast mat (k_m,
-  d_m)], the foundation mass (m_f + m_b, or m_f under a mat);
+- ballasted: half a sleeper (m_s), [the ballast top under the under-sleeper pad (k_u, d_u)],
+  half the ballast (k_b, d_b), [the ballast bottom on the ballast mat (k_m, d_m)], the
+  foundation mass m_f. The ballast mass m_b is lumped with the foundation mass on the plain
+  chain (as before the pads and mats existed); with a pad or a mat, as in the 2.5D model, half
+  of it is at the ballast top (the node under the pad, or the sleeper) and half at its bottom
+  (the node on the mat, or the foundation mass);
 - slab: half the slab, an Euler-Bernoulli beam on the rail's mesh (EI_s, m_s, η_s), whose
   support nodes carry the foundation (m_f on k_f, d_f) lumped on them;
 - floating slab: the slab beam on the resilient layer (k_l, d_l, one spring per support node),
@@ -234,12 +237,16 @@ def assemble_track(track: OneRailTrack, foundation: Foundation, *, y_start: floa
             if on_mat:
                 spring(j, bottom, f, track.ballast_mat_stiffness, track.ballast_mat_damping,
                        record=1)
-            point_mass(s, track.sleeper_mass)
-            if on_mat:                      # the ballast mass rests on the mat
-                point_mass(bottom, track.ballast_mass)
-                base_mass = half * foundation.mass
-            else:
+            if top == s and bottom == f:     # the plain chain: ballast mass on the foundation
+                point_mass(s, track.sleeper_mass)
                 base_mass = half * foundation.mass + track.ballast_mass
+            else:                            # half at the ballast top, half at its bottom
+                point_mass(s, track.sleeper_mass + (half * track.ballast_mass if top == s else 0))
+                if top != s:
+                    point_mass(top, half * track.ballast_mass)
+                base_mass = half * foundation.mass + (0 if on_mat else half * track.ballast_mass)
+                if on_mat:
+                    point_mass(bottom, half * track.ballast_mass)
         elif track.kind == "floating_slab":
             spring(j, s, layout.resilient_bottom[j], factor[j] * track.resilient_stiffness,
                    track.resilient_damping, record=None if layout.base is not None else 1)

@@ -14,11 +14,10 @@ pad                    one rail seat (one fastening): ``pad_stiffness``, ``pad_d
                        given; spread along the rail as k_p/d per metre where the rail
                        support is continuous (``continuous_pads``, below)
 sleeper                half a sleeper: ``sleeper_mass / 2``
-under-sleeper pad      half of the pads of one sleeper: ``under_sleeper_pad_* / 2``, on a
-                       massless node between sleeper and ballast
+under-sleeper pad      half of the pads of one sleeper: ``under_sleeper_pad_* / 2``, on the
+                       ballast top, a node between sleeper and ballast
 ballast                half of it: ``ballast_stiffness / 2``, ``ballast_damping / 2``,
-                       ``ballast_mass / 2`` lumped at the ballast bottom (the foundation mass,
-                       or the top of the mat)
+                       ``ballast_mass / 2`` (where it sits: below)
 ballast mat            half of the mat under one sleeper bay: k_m 2b d / 2, c_m 2b d / 2
                        (``ballast_mat_*`` per m^2 over the footprint width 2b)
 slab                   half the slab beam: ``slab_bending_stiffness / 2``,
@@ -32,12 +31,15 @@ foundation             half of each :class:`Foundation` value (given per support
                        where the slab rests on the soil
 =====================  ===============================================================
 
-**Under-sleeper pad node.** The node under an under-sleeper pad is massless: the ballast mass
-stays where the model without a pad has it (at the ballast bottom), so a stiff pad gives the
-track without one, continuously. The 2.5D model (:mod:`railvib.track_soil.track_model`) puts
-half the participating ballast mass on the sleeper and half on the ballast bottom; every track
-preset has ``ballast_mass = 0``, where both agree. (To be checked against the 2.5D model's
-under-sleeper pad once it is written.)
+**Where the ballast mass goes.** The 2.5D model (:mod:`railvib.track_soil.track_model`) lumps
+the participating ballast mass half at the top of the ballast bed and half at its bottom; under
+an under-sleeper pad the ballast top is a node of its own (massless with a massless ballast),
+and a ballast mat lies between the ballast bottom and the footprint. The one-rail chain follows
+it wherever a pad or a mat is present: the node under the pad carries half the (one-rail)
+ballast mass, or the sleeper does without a pad; the node on the mat carries the other half, or
+the foundation mass does without a mat. The plain chain (neither) keeps the whole ballast mass
+on the foundation mass, as it did before pads and mats existed (the same matrices to the last
+bit); every preset has ``ballast_mass = 0``, where the two placements agree.
 
 **Continuous rail support.** Embedded street track gives its continuous elastomer per
 ``fastening_spacing`` metres, as :class:`~railvib.track_soil.SlabTrack` does for discrete

@@ -34,16 +34,8 @@ track_start = -0.5
 track_end = 0.5
 """
 
-NOT_IN_2P5D = {"floating_slab_tram"}
-"""Presets whose 2.5D cross-section (track_soil) is not built on this branch: the run stops
-there (exit 2), after the time-domain track; remove once the 2.5D model takes them."""
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("name", [pytest.param(
-    n, marks=pytest.mark.xfail(n in NOT_IN_2P5D, strict=True,
-                               reason="the 2.5D model of this section is built elsewhere"))
-    for n in preset_names("track")])
+@pytest.mark.parametrize("name", preset_names("track"))
 def test_run_writes_every_output_on_every_track_preset(tmp_path, private_cache, name):
     path = tmp_path / "scenario.toml"
     path.write_text(SCENARIO.format(name=name))

@@ -168,8 +168,8 @@ class Solver(NamedTuple):
 class Outputs(NamedTuple):
     """What the loop records, column ``n`` at time ``n dt`` (column 0: the start)."""
 
-    record_dofs: np.ndarray          # (n_record, 3, n_term, 2) int64: dofs a, b of each term
-    record_coefficients: np.ndarray  # (n_record, 3, n_term, 3): k, c, m of each term
+    record_dofs: np.ndarray          # (n_term, 4) int64: a, b, record, force of each term
+    record_coefficients: np.ndarray  # (n_term, 3): k, c, m of each term
     force: np.ndarray                # (n_w, n_step + 1) F [N]
     wheel: np.ndarray                # (n_w, n_step + 1) wheel at the contact, z down [m]
     rail: np.ndarray                 # (n_w, n_step + 1) rail at the contact, z down [m]
@@ -179,7 +179,6 @@ class Outputs(NamedTuple):
 
 
 _F1, _F2, _F3 = types.float64[::1], types.float64[:, ::1], types.float64[:, :, ::1]
-_F4, _I4 = types.float64[:, :, :, ::1], types.int64[:, :, :, ::1]
 _I1, _I2, _F, _I = types.int64[::1], types.int64[:, ::1], types.float64, types.int64
 MASS_AND_FORCE = types.FunctionType(types.void(_F1, _F1, _F1, _F1, _F1, _F2, _F1))
 WHEEL_CONTACT = types.FunctionType(types.void(_F1, _F1, _F1, _F1, _F1, _F2))
@@ -197,7 +196,7 @@ SIGNATURE = types.int64(
     named_tuple_type(ContactArrays, hertz=_F1, irregularity=_F2, grid_start=_F,
                      grid_spacing=_F, wheel_start=_F1, speed=_F, force=_F1),
     named_tuple_type(Solver, dt=_F, n_step=_I, tolerance=_F, max_iterations=_I),
-    named_tuple_type(Outputs, record_dofs=_I4, record_coefficients=_F4, force=_F2, wheel=_F2,
+    named_tuple_type(Outputs, record_dofs=_I2, record_coefficients=_F2, force=_F2, wheel=_F2,
                      rail=_F2, irregularity=_F2, iterations=_I1, records=_F3))
 """Explicit signature of :func:`integrate`: with the vehicle functions typed as first-class
 functions, numba caches the compiled loop on disk like any other."""
@@ -488,18 +487,16 @@ def _record(vehicle, track, contact, outputs, work, step):
         outputs.wheel[i, step] = position[i] - reference[i]
         outputs.rail[i, step] = s
         outputs.irregularity[i, step] = work.r[i]
-    n_force, n_term = record_dofs.shape[1], record_dofs.shape[2]
-    for m in range(record_dofs.shape[0]):
-        for r in range(n_force):
-            s = 0.0
-            for t in range(n_term):
-                a, b = record_dofs[m, r, t, 0], record_dofs[m, r, t, 1]
-                c = c_all[m, r, t]
-                if b >= 0:
-                    s += c[0] * (u[a] - u[b]) + c[1] * (udot[a] - udot[b]) + c[2] * uddot[a]
-                else:
-                    s += c[0] * u[a] + c[1] * udot[a] + c[2] * uddot[a]
-            records[m, r, step] = s
+    for m in range(records.shape[0]):
+        for r in range(records.shape[1]):
+            records[m, r, step] = 0.0
+    for t in range(record_dofs.shape[0]):
+        a, b, m, r = record_dofs[t, 0], record_dofs[t, 1], record_dofs[t, 2], record_dofs[t, 3]
+        k, c, mass = c_all[t, 0], c_all[t, 1], c_all[t, 2]
+        if b >= 0:
+            records[m, r, step] += k * (u[a] - u[b]) + c * (udot[a] - udot[b]) + mass * uddot[a]
+        else:
+            records[m, r, step] += k * u[a] + c * udot[a] + mass * uddot[a]
 
 
 @jitted(SIGNATURE)

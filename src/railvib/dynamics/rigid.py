@@ -90,8 +90,8 @@ def rigid_rail_passage(vehicle, *, hertz, grid, irregularity, wheel_start, speed
         kernel.Solver(dt=dt, n_step=int(n_step), tolerance=NEWTON_TOLERANCE,
                       max_iterations=NEWTON_ITERATIONS),
         kernel.Outputs(
-            record_dofs=np.zeros((0, 3, 1, 2), dtype=np.int64),
-            record_coefficients=np.zeros((0, 3, 1, 3)),
+            record_dofs=np.zeros((0, 4), dtype=np.int64),
+            record_coefficients=np.zeros((0, 3)),
             force=outs[0], wheel=outs[1], rail=outs[2], irregularity=outs[3],
             iterations=iterations, records=np.zeros((0, 3, n_t))))
     return dt * np.arange(n_t), outs[0], outs[1], iterations

@@ -211,10 +211,15 @@ def _loop_vehicle(vehicle, q, n_wheel, dt) -> kernel.VehicleArrays:
 
 def _loop_outputs(model, record, n_wheel, n_time) -> kernel.Outputs:
     """Zeroed output buffers of the loop for `n_time` samples, and the terms of the pad,
-    support and base forces of the recorded supports `record` (indices)."""
+    support and base forces of the recorded supports `record` (indices), one row per term:
+    its dofs a, b, the record and the force it adds to, and its k, c, m."""
+    dofs, coefficients = model.force_dofs[record], model.force_coefficients[record]
+    used = np.flatnonzero(np.any(coefficients != 0.0, axis=-1).ravel())   # not the padding
+    m, r, _ = np.unravel_index(used, coefficients.shape[:3])
+    terms = np.column_stack([dofs.reshape(-1, 2)[used], m, r]).astype(np.int64)
     return kernel.Outputs(
-        record_dofs=np.ascontiguousarray(model.force_dofs[record]),
-        record_coefficients=np.ascontiguousarray(model.force_coefficients[record]),
+        record_dofs=np.ascontiguousarray(terms),
+        record_coefficients=np.ascontiguousarray(coefficients.reshape(-1, 3)[used]),
         force=np.zeros((n_wheel, n_time)), wheel=np.zeros((n_wheel, n_time)),
         rail=np.zeros((n_wheel, n_time)), irregularity=np.zeros((n_wheel, n_time)),
         iterations=np.zeros(n_time, dtype=np.int64), records=np.zeros((len(record), 3, n_time)))

@@ -352,7 +352,9 @@ class _SupportForces:
 
     def add(self, j, which, a, b, k, c, m):
         """Add the term k (u_a - u_b) + c (u̇_a - u̇_b) + m ü_a to force `which` of support
-        `j` (b = -1: the fixed base)."""
+        `j` (b = -1: the fixed base). A term that is zero is left out (the padding is zero)."""
+        if k == 0.0 and c == 0.0 and m == 0.0:
+            return
         t = self._count[j, which]
         self._count[j, which] += 1
         self.dofs[j, which, t] = (a, b)

@@ -487,16 +487,19 @@ def _record(vehicle, track, contact, outputs, work, step):
         outputs.wheel[i, step] = position[i] - reference[i]
         outputs.rail[i, step] = s
         outputs.irregularity[i, step] = work.r[i]
-    for m in range(records.shape[0]):
-        for r in range(records.shape[1]):
-            records[m, r, step] = 0.0
-    for t in range(record_dofs.shape[0]):
-        a, b, m, r = record_dofs[t, 0], record_dofs[t, 1], record_dofs[t, 2], record_dofs[t, 3]
-        k, c, mass = c_all[t, 0], c_all[t, 1], c_all[t, 2]
-        if b >= 0:
-            records[m, r, step] += k * (u[a] - u[b]) + c * (udot[a] - udot[b]) + mass * uddot[a]
-        else:
-            records[m, r, step] += k * u[a] + c * udot[a] + mass * uddot[a]
+    n_term, t = record_dofs.shape[0], 0
+    while t < n_term:                    # the terms of one force are consecutive
+        m, r = record_dofs[t, 2], record_dofs[t, 3]
+        s = 0.0
+        while t < n_term and record_dofs[t, 2] == m and record_dofs[t, 3] == r:
+            a, b = record_dofs[t, 0], record_dofs[t, 1]
+            k, c, mass = c_all[t, 0], c_all[t, 1], c_all[t, 2]
+            if b >= 0:
+                s += k * (u[a] - u[b]) + c * (udot[a] - udot[b]) + mass * uddot[a]
+            else:
+                s += k * u[a] + c * udot[a] + mass * uddot[a]
+            t += 1
+        records[m, r, step] = s          # one store per force, in a register until then
 
 
 @jitted(SIGNATURE)

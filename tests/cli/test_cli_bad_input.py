@@ -61,6 +61,11 @@ CASES = {
     "speed 0": (_set("analysis.speed", 0.0), "analysis.speed = 0 [m/s]: must be > 0"),
     "speed not a number": (_set("analysis.speed", float("nan")),
                            "analysis.speed = nan [m/s]: must be a finite number"),
+    # 50 meant as km/h runs the 70 km/h tram at 180 km/h: refused above 1.5 x its maximum
+    "speed far above the vehicle's maximum": (
+        _set("analysis.speed", 50.0),
+        "analysis.speed = 50 [m/s]: must be <= 29.2 m/s (105 km/h), 1.5 x the maximum service "
+        "speed of the t2000 (70 km/h = 19.4 m/s); scenario speeds are in m/s (50 m/s = 180 km/h)"),
     "empty receiver list": (_set("receivers", []), "receivers = []: must have at least 1 item(s)"),
     # the track/soil model's clearance from the footprint, which the scenario now takes
     "receiver inside the track": (_set("receivers.0.x", 1.0),

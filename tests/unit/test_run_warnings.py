@@ -61,3 +61,16 @@ def test_a_clean_run_has_no_warning():
     assert run_warnings(scenario, models, _forces([]), mobilities) == []
     moving, models = _run(speed=40.0, source_model="moving")
     assert run_warnings(moving, models, _forces([]), mobilities) == []
+
+
+def test_a_speed_above_the_vehicles_maximum_service_speed_is_flagged_in_m_s_and_km_h():
+    from railvib.vehicle.library import preset_layout
+
+    mobilities = xr.Dataset(attrs={"ky_relative_error": 5e-4, "tolerance": 1e-3})
+    tram = SimpleNamespace(layout=preset_layout("t2000"))            # 70 km/h = 19.4 m/s
+    for speed, expected in ((19.0, []), (25.0, ["speed 25 m/s (90 km/h) is above the maximum "
+                                                "service speed of the t2000 (70 km/h"])):
+        scenario, models = _run(speed=speed, source_model="moving")
+        models.vehicle = tram
+        warnings = run_warnings(scenario, models, _forces([]), mobilities)
+        assert [w[:len(e)] for w, e in zip(warnings, expected, strict=True)] == expected

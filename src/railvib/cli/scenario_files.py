@@ -18,9 +18,10 @@ def validate(scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML)
     """Check a scenario file: schema, presets and cross-field physics checks."""
     from railvib.pipeline import build_models
     from railvib.scenario import load_scenario
+    from railvib.vehicle.service_speed import check_speed
 
     model = load_scenario(scenario)
-    build_models(model, base_directory=scenario.parent)
+    models = build_models(model, base_directory=scenario.parent)
     table = Table(title=f"{scenario}: valid", show_header=False, title_justify="left")
     table.add_row("title", model.title)
     table.add_row("vehicle", f"{model.vehicle.preset or model.vehicle.file} ({model.vehicle.loading})")
@@ -31,6 +32,9 @@ def validate(scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML)
     table.add_row("receivers", ", ".join(r.label for r in model.receivers))
     table.add_row("speed", f"{model.analysis.speed:g} m/s = {model.analysis.speed_kmh:.1f} km/h")
     out.print(table)
+    above = check_speed(model.analysis.speed, models.vehicle.layout)
+    if above is not None:
+        out.print(f"warning: {above}", style="yellow", markup=False, highlight=False)
 
 
 @handle_errors

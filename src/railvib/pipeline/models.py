@@ -41,6 +41,7 @@ def build_models(scenario: Scenario, *, base_directory: str | Path | None = None
     """The kernel objects of `scenario`; physics errors found here are :class:`InputError`."""
     from railvib import contact, dynamics
     from railvib.track import Foundation
+    from railvib.vehicle.service_speed import check_speed
 
     soil = scenario.soil.to_model()
     track = scenario.track.to_model()
@@ -55,6 +56,7 @@ def build_models(scenario: Scenario, *, base_directory: str | Path | None = None
     if scenario.track.foundation is not None:
         foundation = Foundation(**scenario.track.foundation.model_dump(), source="given")
     analysis = scenario.analysis
+    check_speed(analysis.speed, vehicle.layout)     # an error far above the service speed
     if analysis.time_step is not None:
         limit = dynamics.maximum_time_step(vehicle, track, defects, analysis.speed)
         if analysis.time_step > limit:

@@ -8,6 +8,8 @@ at the top of ``report.html`` and printed by ``railvib run``:
 * a lumped foundation that follows the 2.5D track receptance with an error above
   :data:`FOUNDATION_ERROR_LIMIT` (the forces then rest on a poorer track model);
 * a k_y integral of the transfer mobilities whose error estimate exceeds the asked tolerance;
+* a speed above the vehicle's maximum service speed (:mod:`railvib.vehicle.service_speed`;
+  far above it the scenario is refused);
 * the fixed source at a speed that is no longer small against the slowest Rayleigh wave
   (above :data:`FIXED_SOURCE_SPEED_RATIO` of it), where the motion of the forces matters;
 * the notes of the model set-up (several defects with a fixed source, ...).
@@ -67,6 +69,13 @@ def run_warnings(scenario, models, forces, mobilities) -> list[str]:
     rayleigh = float(halfspace_rayleigh_velocity(slowest.shear_wave_velocity,
                                                  slowest.compression_wave_velocity))
     speed = scenario.analysis.speed
+    vehicle = getattr(models, "vehicle", None)
+    if vehicle is not None:
+        from railvib.vehicle.service_speed import check_speed
+
+        above = check_speed(speed, vehicle.layout)
+        if above is not None:
+            out.append(above)
     if scenario.analysis.source_model == "fixed" and speed > FIXED_SOURCE_SPEED_RATIO * rayleigh:
         out.append(f"fixed source at {speed:.3g} m/s, {speed / rayleigh:.0%} of the slowest "
                    f"layer's Rayleigh speed ({rayleigh:.0f} m/s): the motion of the forces "

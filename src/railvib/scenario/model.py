@@ -55,7 +55,19 @@ class Scenario(Section):
     def _cross_checks(self) -> Scenario:
         self._check_receivers()
         self._check_defects()
+        self._check_speed()
         return self
+
+    def _check_speed(self) -> None:
+        """A speed far above a preset vehicle's maximum service speed is refused here, before
+        anything runs (:mod:`railvib.vehicle.service_speed`; a layout file is checked when the
+        vehicle is built, and a speed above the maximum is a warning of the run)."""
+        if self.vehicle.preset is None:
+            return
+        from railvib.vehicle.library import preset_layout
+        from railvib.vehicle.service_speed import check_speed
+
+        check_speed(self.analysis.speed, preset_layout(self.vehicle.preset))
 
     def _check_receivers(self) -> None:
         """The track/soil model's clearance from the footprint, at the receiver's path."""

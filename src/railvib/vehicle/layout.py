@@ -143,6 +143,10 @@ class Layout:
     loads: tuple[Load, ...] = ()
     loading: dict[str, dict[str, float]] = dataclasses.field(default_factory=dict)
     reference: str = ""
+    maximum_speed: Parameter | None = None
+    """The vehicle's maximum service speed (unit km/h or m/s, with its source or an estimate
+    label), or None when the layout gives none: a speed above it is warned about, far above
+    it refused (:mod:`railvib.vehicle.service_speed`). It does not enter the equations."""
 
     def structure_key(self) -> str:
         """Hash of everything that shapes the equations (not the parameter values) [hex]."""

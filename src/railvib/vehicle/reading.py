@@ -4,7 +4,9 @@ The file has top-level ``name``, ``description`` (one line) and ``reference``; a
 ``[parameters.<name>]`` table per parameter (``value``, ``unit``, ``description`` and either
 ``source`` or ``estimate = "reason"``); arrays of tables ``[[coordinates]]``, ``[[bodies]]``,
 ``[[force_elements]]``, ``[[loads]]`` and ``[[wheels]]`` with the fields of the classes of
-:mod:`railvib.vehicle.layout`; and ``[loading.<state>]`` tables of parameter increments.
+:mod:`railvib.vehicle.layout`; ``[loading.<state>]`` tables of parameter increments; and
+optionally ``maximum_speed = { value, unit = "km/h" or "m/s", description, source or estimate }``,
+the maximum service speed (:mod:`railvib.vehicle.service_speed`).
 """
 
 from __future__ import annotations
@@ -80,6 +82,9 @@ def layout_from_dict(data: dict) -> Layout:
         loads=tuple(_take(t, Load, "loads", point=_pair) for t in data.get("loads", [])),
         wheels=tuple(_take(t, Wheel, "wheels", point=_pair) for t in data.get("wheels", [])),
         loading={state: dict(increments) for state, increments in data.get("loading", {}).items()},
+        maximum_speed=(None if "maximum_speed" not in data else _take(
+            {"name": "maximum_speed", "description": "maximum service speed",
+             **data["maximum_speed"]}, Parameter, "maximum_speed", value=float)),
     )
     check_layout(layout)
     return layout
@@ -92,6 +97,16 @@ def check_layout(layout: Layout) -> None:
         if bool(parameter.source) == bool(parameter.estimate):
             raise InputError(f"{where}.parameters.{parameter.name}", parameter.value,
                              "is missing either a source or an estimate label (exactly one)")
+    speed = layout.maximum_speed
+    if speed is not None:
+        from railvib.vehicle.service_speed import SPEED_UNITS
+
+        if bool(speed.source) == bool(speed.estimate):
+            raise InputError(f"{where}.maximum_speed", speed.value,
+                             "is missing either a source or an estimate label (exactly one)")
+        if speed.unit not in SPEED_UNITS or not speed.value > 0:
+            raise InputError(f"{where}.maximum_speed", speed.value,
+                             f"must be > 0 in one of: {', '.join(SPEED_UNITS)}", unit=speed.unit)
     coordinates = [c.name for c in layout.coordinates]
     used = set()
     bodies: list[str] = []

@@ -49,6 +49,18 @@ def test_every_output_is_written(default_run):
     assert f"railvib {__version__}; conventions: exp(+i omega t)" in page
     rows = read_summary_csv(output / "summary.csv")
     assert {row["receiver"] for row in rows} == {"2 m", "4 m", "8 m", "16 m", "32 m"}
+    # the receivers are on the plane y = y_source: the along-track component is zero by
+    # symmetry, and every output a user reads says so instead of 1e-303 or -inf dB
+    for row in rows:
+        zero = row["component"] == "y"
+        assert (row["ppv [m/s]"] == "zero by symmetry") == zero, row
+        assert (row["vdb [VdB re 2.54e-8 m/s]"] == "zero by symmetry") == zero, row
+    text = (output / "summary.csv").read_text()
+    assert "inf" not in text and "e-30" not in text
+    assert "y: zero by symmetry at every receiver" in stdout
+    indicators = page[page.index("<h2>Indicators</h2>"):page.index("<h2>Variables</h2>")]
+    assert "zero by symmetry" in indicators
+    assert "inf<" not in indicators and "e-30" not in indicators
 
 
 @pytest.mark.slow
@@ -61,8 +73,14 @@ def test_physics_of_the_default_case(default_run):
     assert np.all(np.diff(ppv_z) < 0)
     # a 1 s RMS of an impulsive record is well below its peak
     assert np.all(mtvv_z < ppv_z)
-    # by symmetry of the track and of the receivers on the x axis, no along-track motion
-    assert np.max(np.abs(results["velocity"].sel(component="y").values)) < 1e-9 * ppv_z.max()
+    # by symmetry of the track and of the receivers on the x axis, no along-track motion: an
+    # exact zero, flagged, with levels NaN (never -inf)
+    assert np.all(results["velocity"].sel(component="y").values == 0.0)
+    assert np.all(results["ppv"].sel(component="y").values == 0.0)
+    np.testing.assert_array_equal(results["zero_by_symmetry"].values, [[0, 1, 0]] * 5)
+    for name in ("vdb", "band_level", "band_level_max_running"):
+        assert np.all(np.isnan(results[name].sel(component="y").values)), name
+        assert not np.any(np.isneginf(results[name].values)), name
     # the dynamic force averages out around the static load: its mean is small
     static = results["static_wheel_load"].values
     assert np.all(np.abs(results["dynamic_force"].mean("force_time").values) < 0.02 * static)
@@ -80,7 +98,9 @@ def test_regression_numbers(default_run):
     `python tests/regression/make_default_case.py`; a deliberate model change rewrites it (and
     the commit says why). rtol 1e-4: the pipeline is deterministic, the margin covers the order of
     floating-point reductions across numba thread counts; atol 1e-6 of each indicator's largest
-    value, for the along-track component that is zero by symmetry (round-off, ~1e-300)."""
+    value, for the along-track component that is zero by symmetry (the reference holds its
+    round-off of the time, ~1e-303, and -inf dB; the results now hold exact zeros and NaN, which
+    test_physics_of_the_default_case checks)."""
     output, _ = default_run
     results = read_results(output / "results.nc")
     reference = json.loads(REGRESSION.read_text())

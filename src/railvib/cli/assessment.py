@@ -42,6 +42,8 @@ def run(
     if not quiet:
         Console(highlight=False, markup=False, width=max(out.width, 130)).print(
             summary_table(results))
+        for line in symmetry_lines(results):
+            out.print(line, markup=False, highlight=False)
         for warning in json.loads(results.attrs.get("warnings", "[]") or "[]"):
             out.print(f"warning: {warning}", style="yellow", markup=False, highlight=False)
         out.print(f"results written to {output}: results.nc, summary.csv, report.html, figures/")
@@ -80,22 +82,45 @@ class _StepProgress:
             self.current = None
 
 
-def summary_table(results) -> Table:
-    """The printed summary: the indicators per receiver, vertical component, in mm/s and dB."""
-    z = {"component": "z"}
-    table = Table("receiver", "PPV z [mm/s]", "PPV vector [mm/s]", "MTVV z [mm/s]",
-                  "MTVV Wm z [mm/s2]", "VdB z", "KB_Fmax z [mm/s]", "DIN 4150-3 PPV/limit",
+def summary_table(results, *, component: str = "z") -> Table:
+    """The printed summary: the indicators per receiver of one component (vertical by default),
+    in mm/s and dB; a component zero by symmetry reads "zero by symmetry"."""
+    from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
+
+    c = {"component": component}
+    table = Table("receiver", f"PPV {component} [mm/s]", "PPV vector [mm/s]",
+                  f"MTVV {component} [mm/s]", f"MTVV Wm {component} [mm/s2]", f"VdB {component}",
+                  f"KB_Fmax {component} [mm/s]", "DIN 4150-3 PPV/limit",
                   title="ground vibration (dynamic contribution)", title_justify="left")
+    zero = results[FLAG].sel(c).values.astype(bool) if FLAG in results else None
     for i, receiver in enumerate(results["receiver"].values):
-        table.add_row(str(receiver),
-                      f"{1e3 * float(results['ppv'].sel(z)[i]):.3g}",
+        def cell(name, scale, digits, i=i):
+            if zero is not None and zero[i]:
+                return ZERO_BY_SYMMETRY
+            return f"{scale * float(results[name].sel(c)[i]):.{digits}}"
+
+        table.add_row(str(receiver), cell("ppv", 1e3, "3g"),
                       f"{1e3 * float(results['ppv_vector'][i]):.3g}",
-                      f"{1e3 * float(results['mtvv'].sel(z)[i]):.3g}",
-                      f"{1e3 * float(results['mtvv_wm'].sel(z)[i]):.3g}",
-                      f"{float(results['vdb'].sel(z)[i]):.1f}",
-                      f"{1e3 * float(results['kb_fmax'].sel(z)[i]):.3g}",
-                      f"{float(results['din4150_3_ratio'][i]):.2f}")
+                      cell("mtvv", 1e3, "3g"), cell("mtvv_wm", 1e3, "3g"), cell("vdb", 1.0, "1f"),
+                      cell("kb_fmax", 1e3, "3g"), f"{float(results['din4150_3_ratio'][i]):.2f}")
     return table
+
+
+def symmetry_lines(results) -> list[str]:
+    """One line per component that is zero by symmetry at some receiver, naming them."""
+    from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
+
+    if FLAG not in results:
+        return []
+    lines = []
+    for component in results["component"].values:
+        zero = results[FLAG].sel(component=component).values.astype(bool)
+        if zero.any():
+            where = ("every receiver" if zero.all() else
+                     ", ".join(str(r) for r in results["receiver"].values[zero]))
+            lines.append(f"{component}: {ZERO_BY_SYMMETRY} at {where} (a plane of symmetry of "
+                         "the track and the load): written as 0")
+    return lines
 
 
 @handle_errors

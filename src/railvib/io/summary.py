@@ -1,4 +1,8 @@
-"""The CSV summary of a run, for spreadsheets: one row per receiver and indicator."""
+"""The CSV summary of a run, for spreadsheets: one row per receiver and indicator.
+
+A component that vanishes by symmetry (flagged by the results' ``zero_by_symmetry``) reads
+:data:`ZERO_BY_SYMMETRY` in every indicator of that component, not 0 or a level of NaN dB.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +12,13 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from railvib.io.atomic import write_text_atomic
+
+ZERO_BY_SYMMETRY = "zero by symmetry"
+"""What the summary writes for an indicator of a component that vanishes by symmetry."""
+
+FLAG = "zero_by_symmetry"
+"""The results variable (receiver, component) flagging those components (1 = yes), written by
+:func:`railvib.pipeline.indicators.indicator_dataset`."""
 
 
 def write_summary_csv(rows: Iterable[Mapping[str, object]], path: str | Path) -> Path:
@@ -28,10 +39,11 @@ def summary_rows(dataset) -> list[dict[str, object]]:
     """One row per receiver (and component) with every scalar indicator of the dataset: the
     variables whose dimensions are ``(receiver,)`` or ``(receiver, component)``."""
     names = [n for n, v in dataset.data_vars.items()
-             if v.dims in (("receiver",), ("receiver", "component"))]
+             if v.dims in (("receiver",), ("receiver", "component")) and n != FLAG]
     if not names or "receiver" not in dataset.dims:
         return []
     components = dataset["component"].values if "component" in dataset.coords else [None]
+    zero = dataset[FLAG].values.astype(bool) if FLAG in dataset else None
     rows = []
     for i, receiver in enumerate(dataset["receiver"].values):
         for j, component in enumerate(components):
@@ -40,8 +52,13 @@ def summary_rows(dataset) -> list[dict[str, object]]:
                 row["component"] = str(component)
             for name in names:
                 variable = dataset[name]
-                value = variable.values[i] if variable.dims == ("receiver",) else variable.values[i, j]
-                row[f"{name} [{variable.attrs['units']}]"] = float(value)
+                key = f"{name} [{variable.attrs['units']}]"
+                if variable.dims == ("receiver",):
+                    row[key] = float(variable.values[i])
+                elif zero is not None and zero[i, j]:
+                    row[key] = ZERO_BY_SYMMETRY
+                else:
+                    row[key] = float(variable.values[i, j])
             rows.append(row)
     return rows
 

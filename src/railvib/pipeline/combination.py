@@ -6,6 +6,12 @@ Fixed source (the paper's method, ``analysis.source_model = "fixed"``): every wh
 force acts at the position of the first located defect, ``y_d``. Moving source (``"moving"``):
 every wheel force, and with ``contributions = ["dynamic", "quasi_static"]`` every static axle
 load, travels with the vehicle (:mod:`railvib.pipeline.moving`).
+
+Components that vanish by symmetry (:func:`railvib.propagation.zero_by_symmetry`: along the
+track on the plane y = y_d of the fixed source; transverse on the track axis under both rails)
+are set to exact zeros in the fixed source's velocity (also ``velocity_fixed_source`` of a moving
+source) and flagged in ``zero_by_symmetry``; their levels in dB are NaN, never -inf
+(:mod:`railvib.pipeline.indicators`).
 """
 
 from __future__ import annotations
@@ -44,7 +50,7 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
     from scipy.signal import resample_poly
 
     from railvib.pipeline.indicators import indicator_dataset
-    from railvib.propagation import receiver_velocity_fixed
+    from railvib.propagation import receiver_velocity_fixed, zero_by_symmetry
 
     time_step = float(forces.attrs["time_step"])
     up, down = output_sampling(scenario, time_step)
@@ -53,6 +59,9 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
     output_step = time_step * down / up
     velocity = receiver_velocity_fixed(resampled, output_step, mobilities["mobility"].values,
                                        mobilities["frequency"].values, per_wheel=False)
+    zero = zero_by_symmetry(np.stack([mobilities[f"receiver_{axis}"].values for axis in "xyz"],
+                                     axis=-1), load=str(mobilities.attrs.get("load", "both_rails")))
+    velocity[zero] = 0.0                      # exact, where the model gives round-off
     time = forces["time"].values[0] + output_step * np.arange(velocity.shape[-1])
     labels = [r.label for r in scenario.receivers]
     coords = {"receiver": ("receiver", labels, {"units": "", "long_name": "receiver"}),
@@ -84,8 +93,12 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
         if quasi_static is not None:
             extra.append(labelled(quasi_static, "ground velocity (quasi-static contribution, "
                                   "moving source)", "velocity_quasi_static"))
+    # the moving source's velocity: the motion breaks the symmetry in y, and its wavenumber
+    # mobilities do not record their load case, so nothing is flagged
+    moving = wavenumber_mobilities is not None
     indicators = indicator_dataset(velocity_da, frequency_min=scenario.analysis.frequency_min,
-                                   frequency_max=scenario.analysis.frequency_max)
+                                   frequency_max=scenario.analysis.frequency_max,
+                                   zero_by_symmetry=np.zeros_like(zero) if moving else zero)
     dataset = _merge_results(forces, mobilities, velocity_da, indicators, scenario, models, extra)
     dataset.attrs["source_model"] = scenario.analysis.source_model
     if wavenumber_mobilities is not None:

@@ -7,6 +7,10 @@ the acceleration is the spectral derivative of the band-limited velocity); VdB (
 (DIN 4150-2); one-third-octave band levels in dB re 1e-9 m/s, both as the RMS over the record
 (FFT band integration) and as the band maximum 1 s running RMS (IEC 61260-1 class-1 filter
 bank); and the DIN 4150-3 check for dwellings (category 2, foundation).
+
+A component that vanishes by symmetry (``zero_by_symmetry``, from the combination) is an exact
+zero: its PPV, MTVV and KB are 0 and its levels in dB (VdB, band levels) are NaN, as is any
+level of an exactly zero signal, so that no output carries -inf.
 """
 
 from __future__ import annotations
@@ -16,9 +20,14 @@ import xarray as xr
 
 from railvib.conventions import fft_frequencies, frequency_to_time, time_to_frequency
 from railvib.indicators import labelled
+from railvib.io.summary import FLAG as ZERO_BY_SYMMETRY_NAME
 
 DIN4150_CATEGORY = 2
 """DIN 4150-3 building category of the check: 2 = dwellings and similar."""
+
+LEVELS = ("vdb", "band_level", "band_level_max_running")
+"""The indicators in dB: NaN for a zero signal (the level of 0 is -inf)."""
+
 
 
 def acceleration_of(velocity: xr.DataArray) -> xr.DataArray:
@@ -35,8 +44,10 @@ def acceleration_of(velocity: xr.DataArray) -> xr.DataArray:
 
 
 def indicator_dataset(velocity: xr.DataArray, *, frequency_min: float = 1.0,
-                      frequency_max: float = 100.0) -> xr.Dataset:
-    """Indicators of `velocity` [m/s], dims (receiver, component, time)."""
+                      frequency_max: float = 100.0, zero_by_symmetry=None) -> xr.Dataset:
+    """Indicators of `velocity` [m/s], dims (receiver, component, time). `zero_by_symmetry`
+    (bool, shape (n_receiver, n_component)) flags the components that vanish by symmetry; it
+    is stored as ``zero_by_symmetry`` (int8, 1 = yes)."""
     band_min = max(frequency_min, 1.0)
     result = {
         "ppv": labelled.ppv(velocity),
@@ -58,6 +69,19 @@ def indicator_dataset(velocity: xr.DataArray, *, frequency_min: float = 1.0,
         result[f"din4150_3_{name}"] = check[name]
     result["din4150_3_passed"] = check["passed"].astype(np.int8).assign_attrs(
         units="1", long_name=check["passed"].attrs["long_name"] + " (1 = yes)")
+    for name in LEVELS:
+        if name in result:
+            level = result[name]
+            result[name] = level.where(level > -np.inf).assign_attrs(
+                level.attrs, comment="NaN where the velocity is zero (by symmetry: see "
+                                     f"{ZERO_BY_SYMMETRY_NAME}); the level of 0 is not a number")
+    if zero_by_symmetry is not None:
+        flag = np.asarray(zero_by_symmetry, dtype=bool)
+        result[ZERO_BY_SYMMETRY_NAME] = xr.DataArray(
+            flag.astype(np.int8), dims=("receiver", "component"),
+            coords={"receiver": velocity["receiver"], "component": velocity["component"]},
+            attrs={"units": "1", "long_name": "component zero by symmetry of the track and the "
+                   "load (1 = yes): written as 0, its levels in dB as NaN"})
     dataset = xr.Dataset(result)
     dataset["band_label"].attrs.update(units="", long_name="nominal band label")
     for name in ("nominal_frequency", "lower_frequency", "upper_frequency"):

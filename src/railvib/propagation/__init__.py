@@ -10,7 +10,9 @@ Modules, in the order of the method:
 ``moving_source``   :func:`receiver_velocity_moving`: forces moving with the vehicle, in the
                     wavenumber domain; quasi-static, dynamic and total parts
 ``wavenumber_sum``  the compiled sum of the moving source over force frequencies
-``symmetry``        mobilities computed for k >= 0 extended to negative k (track symmetry)
+``symmetry``        mobilities computed for k >= 0 extended to negative k (track symmetry);
+                    :func:`zero_by_symmetry`: the components that vanish on a plane of
+                    symmetry
 """
 
 from railvib.propagation.fixed_source import receiver_velocity_fixed, tail_energy_fraction
@@ -22,11 +24,17 @@ from railvib.propagation.frequency_grid import (
 )
 from railvib.propagation.interpolation import INTERPOLATION_METHODS, interpolate_mobility
 from railvib.propagation.moving_source import MovingSourceVelocity, receiver_velocity_moving
-from railvib.propagation.symmetry import COMPONENT_PARITY, full_wavenumber_grid
+from railvib.propagation.symmetry import (
+    COMPONENT_PARITY,
+    SYMMETRY_PLANE_TOLERANCE,
+    full_wavenumber_grid,
+    zero_by_symmetry,
+)
 
 __all__ = [
     "COMPONENT_PARITY",
     "INTERPOLATION_METHODS",
+    "SYMMETRY_PLANE_TOLERANCE",
     "MovingSourceVelocity",
     "RecordLayout",
     "band_limit_taper",
@@ -37,4 +45,5 @@ __all__ = [
     "receiver_velocity_moving",
     "record_layout",
     "tail_energy_fraction",
+    "zero_by_symmetry",
 ]

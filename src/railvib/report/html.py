@@ -130,7 +130,18 @@ def _indicator_table(dataset: xr.Dataset) -> str:
         f"<td>{v:.4g}</td>" if isinstance(v, float) else f"<td>{html.escape(str(v))}</td>"
         for v in row.values()) + "</tr>" for row in rows)
     return (f"<h2>Indicators</h2><table><tr>{header}</tr>{body}</table>"
-            + _standards_table(dataset))
+            + _symmetry_note(dataset) + _standards_table(dataset))
+
+
+def _symmetry_note(dataset: xr.Dataset) -> str:
+    from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
+
+    if FLAG not in dataset or not dataset[FLAG].values.any():
+        return ""
+    return (f"<p>{ZERO_BY_SYMMETRY}: the component vanishes exactly on a plane of symmetry of "
+            "the track and the load (along the track on the plane of the fixed source, "
+            "transverse on the track axis under both rails); it is written as 0 in results.nc, "
+            "its levels in dB as NaN (variable zero_by_symmetry).</p>")
 
 
 def _variable_table(dataset: xr.Dataset) -> str:

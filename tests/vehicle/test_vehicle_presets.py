@@ -181,3 +181,15 @@ def test_an_unsupported_body_is_an_input_error():
                            "chain": [["translate_z", "z_free"]]})
     with pytest.raises(InputError, match="must be supported"):
         Vehicle(layout_from_dict(data)).static_wheel_loads()
+
+
+def test_wheels_are_named_by_axle_and_the_bogie_that_carries_them():
+    from railvib.vehicle.layout import wheel_labels
+    from railvib.vehicle.library import preset_layout
+
+    assert wheel_labels(preset_layout("t2000")) == [
+        "axle 1 (front bogie)", "axle 2 (front bogie)", "axle 3 (centre bogie)",
+        "axle 4 (centre bogie)", "axle 5 (rear bogie)", "axle 6 (rear bogie)"]
+    assert wheel_labels(preset_layout("coach"))[1:3] == ["axle 2 (front bogie)",
+                                                         "axle 3 (rear bogie)"]
+    assert wheel_labels(preset_layout("single_wheel")) == ["axle 1"]   # hung from a load only

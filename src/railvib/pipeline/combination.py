@@ -25,6 +25,7 @@ from railvib.pipeline.forces import output_sampling
 from railvib.pipeline.models import Models
 from railvib.pipeline.warnings import run_warnings
 from railvib.scenario import Scenario
+from railvib.vehicle.layout import wheel_labels
 
 COORDINATE_LABELS = {
     "receiver": ("", "receiver"),
@@ -125,6 +126,9 @@ def _merge_results(forces, mobilities, velocity, indicators, scenario, models,
     dataset["wheel_start"] = ("wheel", forces["wheel_position"].values[:, 0],
                               {"units": "m", "long_name": "position of each wheel along the "
                                "track at the first time"})
+    dataset = dataset.assign_coords(wheel_label=("wheel", wheel_labels(models.vehicle.layout),
+                                                 {"units": "", "long_name": "wheel, by axle and "
+                                                  "the body that carries it"}))
     for name, (units, long_name) in COORDINATE_LABELS.items():
         if name in dataset.coords:
             dataset[name].attrs.update(units=units, long_name=long_name)

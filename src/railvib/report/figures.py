@@ -5,7 +5,9 @@ receiver (or per entry of its other dimensions, at most :data:`MAX_LINES`); comp
 drawn as magnitudes; a component that is zero everywhere (the along-track motion of receivers
 on the x axis, by symmetry) is named in the title instead of drawn. The figures have fixed
 margins (:mod:`railvib.report.layout`) and log axes of two decades or more no minor ticks, which
-halves the cost of the report. The physics issues add the figures of the method paper (time
+halves the cost of the report. Legends stand right of the panels, outside the curves; forces are
+drawn in kN (:data:`DISPLAY_UNITS`), and wheels by the names the results give them
+(``wheel_label``: "axle 1 (front bogie)"). The physics issues add the figures of the method paper (time
 histories as its Fig. 6, one-third-octave spectra as its Fig. 7) beside these.
 """
 
@@ -17,9 +19,14 @@ import itertools
 import numpy as np
 import xarray as xr
 
-from railvib.report.layout import column_figure
+from railvib.report.layout import LEGEND_RIGHT, RIGHT, column_figure, legend_outside
 
 MAX_LINES = 12
+DISPLAY_UNITS = {"N": ("kN", 1e-3)}
+"""Units drawn in another unit: stored unit -> (drawn unit, factor), so that wheel/rail forces
+read 25 kN, not 25000 N."""
+WHEEL_LABEL = "wheel_label"
+"""The coordinate (wheel) of the results that names each wheel for figures."""
 AXES = ("time", "force_time", "frequency", "band")
 """Dimensions a figure is drawn against, in this order of preference."""
 
@@ -38,10 +45,11 @@ def figure_of(variable: xr.DataArray):
     empty[0] = empty[0] and not all(empty)                # an empty variable: one empty panel
     blank = [str(p["component"].values) for p, e in zip(panels, empty, strict=True) if e]
     panels = [p for p, e in zip(panels, empty, strict=True) if not e]
+    legend = any(d != axis for d in panels[0].dims)
     fig, axes = column_figure(len(panels), width=7.0, panel_height=1.6 if len(panels) > 1
-                              else 2.6, gap=0.2)
-    for ax, panel in zip(axes[:, 0], panels, strict=True):
-        _draw(ax, panel, axis)
+                              else 2.6, gap=0.2, right=LEGEND_RIGHT if legend else RIGHT)
+    for i, (ax, panel) in enumerate(zip(axes[:, 0], panels, strict=True)):
+        _draw(ax, panel, axis, legend=legend and i == 0)   # the panels share their lines
     title = variable.attrs.get("long_name", str(variable.name))
     if blank:
         title += f" ({', '.join(blank)}: zero everywhere, not drawn)"
@@ -57,30 +65,31 @@ def _blank(panel: xr.DataArray) -> bool:
     return not np.any(np.isfinite(values) & (values > 0))
 
 
-def _draw(ax, variable: xr.DataArray, axis: str) -> None:
+def _draw(ax, variable: xr.DataArray, axis: str, *, legend: bool = True) -> None:
     others = [d for d in variable.dims if d != axis]
     magnitude = np.iscomplexobj(variable.values)
+    unit, scale = DISPLAY_UNITS.get(variable.attrs.get("units", ""),
+                                    (variable.attrs.get("units", ""), 1.0))
     x = variable[axis]
     combinations = itertools.product(*(range(variable.sizes[d]) for d in others))
     for n, index in enumerate(combinations):
         if n == MAX_LINES:
             break
         line = variable.isel(dict(zip(others, index, strict=True)))
-        values = np.abs(line.values) if magnitude else line.values
+        values = scale * (np.abs(line.values) if magnitude else line.values)
         label = ", ".join(f"{_label(variable, d, i)}" for d, i in zip(others, index, strict=True))
         style = {"marker": "o", "markersize": 3} if axis == "band" else {}
         ax.plot(x.values, values, label=label or None, linewidth=1.0, **style)
     name = str(variable.name)
     if "component" in variable.coords and variable["component"].ndim == 0:
         name = f"{name} {variable['component'].values}"
-    unit = variable.attrs.get("units", "")
     ax.set_ylabel(f"{'|' + name + '|' if magnitude else name} [{unit}]", fontsize="small")
     if axis == "band":
         ax.set_xscale("log")
     if axis == "frequency" and magnitude and np.any(np.abs(variable.values) > 0):
         ax.set_yscale("log")
-    if others:
-        ax.legend(fontsize="x-small", ncols=3, loc="upper right")
+    if others and legend:
+        legend_outside(ax)
     _thin_log_ticks(ax)
     ax.grid(True, alpha=0.3)
 
@@ -108,6 +117,11 @@ def png_bytes(fig, *, dpi: int = 110) -> bytes:
 
 
 def _label(variable: xr.DataArray, dim: str, i: int) -> str:
+    if dim == "wheel":
+        if WHEEL_LABEL in variable.coords:
+            return str(variable[WHEEL_LABEL].values[i])
+        if dim in variable.coords:      # results written before wheels had names
+            return f"wheel {variable[dim].values[i]}"
     if dim not in variable.coords:
         return f"{dim} {i}"
     value = variable[dim].values[i]

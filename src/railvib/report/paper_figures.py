@@ -2,6 +2,9 @@
 histories per receiver with PPV and MTVV (its Fig. 6) and one-third-octave spectra (its Fig. 7,
 with the largest running RMS of each band beside the RMS over the passage).
 
+The band spectra's level axis spans every finite level of the figure (rounded out to
+:data:`LEVEL_AXIS_STEP`), so no band is cut off; legends stand right of the panels.
+
 The report draws these in place of the generic figures of ``velocity``, ``band_level`` and
 ``band_level_max_running`` (:data:`SHOWN`), whose vertical components they show.
 """
@@ -11,10 +14,32 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from railvib.report.layout import column_figure
+from railvib.report.layout import LEGEND_RIGHT, column_figure, legend_outside
 
 SHOWN = ("velocity", "band_level", "band_level_max_running")
 """Variables whose generic figure the paper figures replace in the report."""
+
+LEVEL_AXIS_STEP = 10.0
+"""The band spectra's level axis runs between multiples of this [dB] that hold every level."""
+
+
+def level_axis_limits(levels) -> tuple[float, float] | None:
+    """Limits [dB] of a level axis holding every finite value of `levels` (any shape): the
+    nearest multiples of :data:`LEVEL_AXIS_STEP` outside the data, with at least 2 dB of room
+    on either side; None when no level is finite.
+
+    >>> level_axis_limits([2.9, 122.3, float("nan")])
+    (0.0, 130.0)
+    >>> level_axis_limits([41.0, 58.5])
+    (30.0, 70.0)
+    """
+    values = np.asarray(levels, dtype=float)
+    finite = values[np.isfinite(values)]
+    if finite.size == 0:
+        return None
+    step = LEVEL_AXIS_STEP
+    return (float(step * np.floor((finite.min() - 2.0) / step)),
+            float(step * np.ceil((finite.max() + 2.0) / step)))
 
 
 def has_indicators(results: xr.Dataset) -> bool:
@@ -45,7 +70,7 @@ def band_spectra(results: xr.Dataset, *, component: str = "z"):
     over the passage (solid) and, where the results have it (``band_level_max_running``), the
     largest 1 s running RMS of each band (dashed, same colour)."""
     levels = results["band_level"].sel(component=component)
-    fig, axes = column_figure(1, width=7.0, panel_height=2.9)
+    fig, axes = column_figure(1, width=7.0, panel_height=2.9, right=LEGEND_RIGHT)
     ax = axes[0, 0]
     centres = levels["band"].values
     running = (results["band_level_max_running"].sel(component=component)
@@ -64,12 +89,12 @@ def band_spectra(results: xr.Dataset, *, component: str = "z"):
     title = "one-third-octave band spectra: RMS over the passage"
     if running is not None:
         title += " (solid), largest 1 s running RMS (dashed)"
-    ax.set_title(title, fontsize="small")
+    ax.set_title(title, fontsize="small", loc="left")
     values = levels.values if running is None else np.concatenate(
         [levels.values.ravel(), running.values.ravel()])
-    finite = values[np.isfinite(values)]
-    if finite.size:
-        ax.set_ylim(max(finite.min(), finite.max() - 80), finite.max() + 5)
+    limits = level_axis_limits(values)
+    if limits is not None:
+        ax.set_ylim(*limits)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small", ncols=3, loc="upper left")
+    legend_outside(ax, fontsize="small", title="receiver", title_fontsize="small")
     return fig

@@ -33,6 +33,9 @@ two points."""
 GROUND = "ground"
 """Name of the fixed reference frame when used as a body of a force element or a load."""
 
+POSITION_WORDS = ("front", "centre", "center", "middle", "rear")
+"""Words that place a body along the vehicle: a body named ``bogie_front`` reads "front bogie"."""
+
 Value = float | str
 """A literal number or an arithmetic expression of parameter names."""
 
@@ -162,6 +165,41 @@ class Layout:
         }
         text = json.dumps(structure, sort_keys=True, default=str)
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+def wheel_labels(layout: Layout) -> list[str]:
+    """A name per wheel for figures and tables, from the front: ``"axle 1 (front bogie)"``.
+
+    The model is one rail's half of the vehicle, one wheel per axle, so the i-th wheel from the
+    front is axle i. The name in brackets is the body that carries the wheel: the upper body of
+    the suspension element whose lower body is the wheel's own body (a bogie or a car body), or
+    the wheel's body itself when the wheel sits on a body that is not only its own; none for a
+    wheel hung from the ground or a load only (the single-wheel test vehicle).
+
+    Examples
+    --------
+    >>> from railvib.vehicle.library import preset_layout
+    >>> wheel_labels(preset_layout("metro"))[::3]
+    ['axle 1 (front bogie)', 'axle 4 (rear bogie)']
+    >>> wheel_labels(preset_layout("single_wheel"))
+    ['axle 1']
+    """
+    shared = {w.body for w in layout.wheels if sum(v.body == w.body for v in layout.wheels) > 1}
+    labels = []
+    for i, wheel in enumerate(layout.wheels, start=1):
+        carriers = [e.body_a for e in layout.force_elements
+                    if e.body_b == wheel.body and e.body_a != GROUND]
+        carrier = wheel.body if wheel.body in shared else (carriers[0] if carriers else "")
+        labels.append(f"axle {i} ({_body_words(carrier)})" if carrier else f"axle {i}")
+    return labels
+
+
+def _body_words(name: str) -> str:
+    """``bogie_front`` -> "front bogie", ``front_body`` -> "front body"."""
+    words = name.split("_")
+    if len(words) > 1 and words[-1] in POSITION_WORDS:
+        words = [words[-1], *words[:-1]]
+    return " ".join(words)
 
 
 def _structure(item, drop: tuple[str, ...] = ()) -> dict:

@@ -23,7 +23,7 @@ import pytest
 import xarray as xr
 
 from _shared import DEFAULT_DATA
-from railvib.io import cache_keys_of, read_results
+from railvib.io import cache_keys_of, read_results, read_summary_csv
 from railvib.pipeline import run_scenario
 from railvib.sweep import expand, make_spec, read_index, sweep
 from railvib.sweep.execution import case_directory
@@ -101,6 +101,12 @@ def test_sweep_two_workers_equals_cases_one_by_one_and_mobilities_once(cluster, 
         for name in INDICATORS:
             np.testing.assert_array_equal(combined[name].values, alone[name].values)
         assert float(combined["analysis.speed"]) == case.scenario.analysis.speed
+        # every case's warnings (each of these cases loses contact) are kept, not dropped
+        warnings = json.loads(alone.attrs["warnings"])
+        assert warnings and json.loads(str(combined["warnings"].values)) == warnings
+        assert int(combined["warning_count"]) == len(warnings)
+        assert read_index(tmp_path / "sweep")["cases"][case.case_id]["warnings"] == warnings
+        assert result.run.warnings[case.case_id] == warnings
 
     assert result.combined["analysis.speed"].attrs["units"] == "m/s"
     assert result.combined["defect.height"].attrs["units"] == "m"
@@ -110,6 +116,11 @@ def test_sweep_two_workers_equals_cases_one_by_one_and_mobilities_once(cluster, 
     rows = (tmp_path / "sweep" / "summary.csv").read_text().splitlines()
     assert len(rows) == 1 + 4 * 2 * 3     # header, then case x receiver x component
     assert rows[0].startswith("case,analysis.speed [m/s],defect.height [m],receiver,component")
+    rows = read_summary_csv(tmp_path / "sweep" / "warnings.csv")
+    assert list(rows[0]) == ["case", "analysis.speed [m/s]", "defect.height [m]", "warning"]
+    assert len(rows) == int(result.combined["warning_count"].sum())
+    assert rows[0]["warning"].startswith("wheel 1 lost contact with the rail")
+    assert (rows[0]["case"], rows[0]["analysis.speed [m/s]"]) == ("case-0000", "12")
     figures = sorted(p.name for p in (tmp_path / "sweep" / "figures").iterdir())
     assert figures == ["band_level.png", "mtvv_vs_analysis_speed.png", "mtvv_vs_defect_height.png",
                        "ppv_vs_analysis_speed.png", "ppv_vs_defect_height.png"]
@@ -214,3 +225,44 @@ def _group_ends(group: int, *, within: float) -> bool:
             return True
         time.sleep(0.1)
     return False
+
+
+def test_the_local_cluster_freezes_its_workers_heap_only_when_they_close(sweep_cache):
+    """The fix of "Worker process still alive after 4.0 seconds, killing": the workers of a local
+    cluster get the plugin that freezes the heap as they close, so their finalisation is quick."""
+    import gc
+
+    from railvib.sweep.execution import FreezeHeapOnClose, _client
+
+    client, cluster = _client(None, 1)
+    try:
+        names = client.run(lambda dask_worker: sorted(dask_worker.plugins))
+        assert all(FreezeHeapOnClose.name in plugins for plugins in names.values())
+        # nothing frozen while the worker runs tasks
+        assert set(client.run(gc.get_freeze_count).values()) == {0}
+    finally:
+        client.close()
+        cluster.close()
+    try:
+        FreezeHeapOnClose().teardown(worker=None)
+        assert gc.get_freeze_count() > 0
+    finally:
+        gc.unfreeze()
+
+
+def test_a_finished_sweep_closes_its_local_cluster_without_killing_a_worker(sweep_cache, tmp_path):
+    """The driver runs a sweep on its own local cluster to the end: no nanny kills a worker
+    that outlives its grace period (on the 2-core machine with two CPU-bound processes beside
+    it the workers took over 4 s to exit without the fix, 0.6-0.8 s with it)."""
+    script = tmp_path / "driver.py"
+    script.write_text(textwrap.dedent(DRIVER))
+    axes = {"analysis.speed": [12.0, 15.0]}
+    process = subprocess.run(
+        [sys.executable, str(script), json.dumps(cheap_base()), json.dumps(axes),
+         str(tmp_path / "finished")], env={**os.environ, "RAILVIB_CACHE": str(sweep_cache)},
+        capture_output=True, text=True, timeout=300)
+    assert process.returncode == 0, process.stderr
+    assert "still alive" not in process.stderr and "killing" not in process.stderr, \
+        process.stderr
+    index = read_index(tmp_path / "finished")
+    assert [c["status"] for c in index["cases"].values()] == ["done", "done"]

@@ -5,7 +5,11 @@
   cases' own results.nc), stacked along ``case``. Each axis of the sweep is a coordinate over
   ``case`` named by its dotted path (``analysis.speed``) with the field's ``units``; a value that
   is not a number (a preset name, a table) is stored as its JSON text.
-- ``summary.csv``: one row per case, receiver and component with the parameters and indicators.
+  Each case's warnings (its results.nc ``warnings``: contact losses, a poor foundation fit,
+  ...) are kept as ``warnings`` (case), the JSON list of that case, and ``warning_count`` (case).
+- ``summary.csv``: one row per case, receiver and component with the parameters and indicators
+  (a component zero by symmetry reads "zero by symmetry").
+- ``warnings.csv``: one row per warning of every case, with the case's parameters.
 - ``figures/``: PPV and MTVV (vertical component) against each axis, one line per receiver (and
   per combination of the other axes); the one-third-octave spectra of all cases overlaid, one
   panel per receiver.
@@ -28,6 +32,7 @@ from railvib.sweep.spec import Case, unit_of_path
 INDICATOR_DIMENSIONS = {"receiver", "component", "band"}
 COMBINED_NAME = "combined.nc"
 SUMMARY_NAME = "summary.csv"
+WARNINGS_NAME = "warnings.csv"
 LINE_STYLES = ("-", "--", ":", "-.")
 """Line styles of the combinations of the other axes in the indicator figures (then repeated)."""
 
@@ -41,16 +46,21 @@ def combine_cases(cases: list[Case], output: str | Path) -> xr.Dataset | None:
     done = [c for c in cases if index["cases"].get(c.case_id, {}).get("status") == "done"]
     if not done:
         return None
-    parts = []
+    parts, warnings = [], []
     for case in done:
         dataset = read_results(case_directory(output, case.case_id) / "results.nc")
         keep = [n for n, v in dataset.data_vars.items()
                 if v.dims and set(v.dims) <= INDICATOR_DIMENSIONS]
         parts.append(dataset[keep].drop_attrs(deep=False))
+        warnings.append(json.loads(dataset.attrs.get("warnings", "[]") or "[]"))
     combined = xr.concat(parts, dim="case", data_vars="all", coords="minimal",
                          compat="override", join="outer", combine_attrs="drop_conflicts")
     combined = combined.assign_coords(
         case=("case", [c.case_id for c in done], {"units": "", "long_name": "sweep case"}))
+    combined["warnings"] = ("case", np.array([json.dumps(w) for w in warnings], dtype=str),
+                            {"units": "", "long_name": "warnings of the case's run (JSON list)"})
+    combined["warning_count"] = ("case", np.array([len(w) for w in warnings], dtype=np.int64),
+                                 {"units": "1", "long_name": "number of warnings of the case"})
     for name in cases[0].parameters:
         values = [_coordinate_value(c.parameters[name]) for c in done]
         unit = unit_of_path(done[0].scenario, name) if _numeric(values) else ""
@@ -69,6 +79,11 @@ def write_combined(combined: xr.Dataset, output: str | Path, *, figures: bool = 
     output = Path(output)
     paths = [write_results(combined, output / COMBINED_NAME)]
     paths.append(write_summary_csv(summary_rows(combined), output / SUMMARY_NAME))
+    rows = warning_rows(combined)
+    if rows:
+        paths.append(write_summary_csv(rows, output / WARNINGS_NAME))
+    else:
+        (output / WARNINGS_NAME).unlink(missing_ok=True)    # none left from an earlier run
     if figures:
         paths += write_figures(combined, output / "figures")
     return paths
@@ -79,25 +94,61 @@ def parameter_names(combined: xr.Dataset) -> list[str]:
     return json.loads(combined.attrs.get("sweep_parameters", "[]"))
 
 
+def case_warnings(combined: xr.Dataset) -> dict[str, list[str]]:
+    """The warnings of each case of `combined` (cases without any included, as [])."""
+    if "warnings" not in combined:
+        return {str(case): [] for case in combined["case"].values}
+    return {str(case): json.loads(str(text))
+            for case, text in zip(combined["case"].values, combined["warnings"].values,
+                                  strict=True)}
+
+
+def warning_rows(combined: xr.Dataset) -> list[dict[str, Any]]:
+    """One row per warning of every case: case, parameters, warning."""
+    rows = []
+    for i, (case, warnings) in enumerate(case_warnings(combined).items()):
+        for warning in warnings:
+            row: dict[str, Any] = {"case": case}
+            row.update(_parameter_cells(combined, i))
+            row["warning"] = warning
+            rows.append(row)
+    return rows
+
+
+def _parameter_cells(combined: xr.Dataset, i: int) -> dict[str, Any]:
+    cells: dict[str, Any] = {}
+    for p in parameter_names(combined):
+        unit = combined[p].attrs.get("units", "")
+        value = combined[p].values[i]
+        cells[f"{p} [{unit}]" if unit else p] = value.item() if hasattr(value, "item") else value
+    return cells
+
+
 def summary_rows(combined: xr.Dataset) -> list[dict[str, Any]]:
-    """One row per case, receiver and component: parameters, then every scalar indicator."""
+    """One row per case, receiver and component: parameters, then every scalar indicator (a
+    component zero by symmetry reads "zero by symmetry")."""
+    from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
+
     names = [n for n, v in combined.data_vars.items()
-             if v.dims in (("case", "receiver"), ("case", "receiver", "component"))]
-    parameters = parameter_names(combined)
+             if v.dims in (("case", "receiver"), ("case", "receiver", "component"))
+             and n != FLAG]
+    zero = combined[FLAG].values.astype(bool) if FLAG in combined else None
     rows = []
     for i, case in enumerate(combined["case"].values):
         for j, receiver in enumerate(combined["receiver"].values):
             for k, component in enumerate(combined["component"].values):
                 row: dict[str, Any] = {"case": str(case)}
-                for p in parameters:
-                    unit = combined[p].attrs.get("units", "")
-                    value = combined[p].values[i]
-                    row[f"{p} [{unit}]" if unit else p] = value.item() if hasattr(value, "item") else value
+                row.update(_parameter_cells(combined, i))
                 row.update(receiver=str(receiver), component=str(component))
                 for name in names:
                     variable = combined[name]
-                    value = variable.values[i, j] if variable.ndim == 2 else variable.values[i, j, k]
-                    row[f"{name} [{variable.attrs.get('units', '')}]"] = float(value)
+                    key = f"{name} [{variable.attrs.get('units', '')}]"
+                    if variable.ndim == 2:
+                        row[key] = float(variable.values[i, j])
+                    elif zero is not None and zero[i, j, k]:
+                        row[key] = ZERO_BY_SYMMETRY
+                    else:
+                        row[key] = float(variable.values[i, j, k])
                 rows.append(row)
     return rows
 

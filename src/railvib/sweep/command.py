@@ -30,4 +30,11 @@ def sweep_command(sweep_file: str | Path, output: str | Path, *, scheduler: str 
     echo(f"{len(run.ran) - len(run.failed)} cases ran, {len(run.skipped)} were done already, "
          f"{len(run.failed)} failed; index: {run.index_path}"
          + (f"; combined: {Path(output) / 'combined.nc'}" if result.combined is not None else ""))
+    if result.combined is not None:
+        from railvib.sweep.combine import WARNINGS_NAME, case_warnings
+
+        warned = {c: w for c, w in case_warnings(result.combined).items() if w}
+        if warned:
+            echo(f"{len(warned)} of {result.combined.sizes['case']} cases have warnings "
+                 f"({sum(map(len, warned.values()))} in all): {Path(output) / WARNINGS_NAME}")
     return len(run.failed)

@@ -14,11 +14,22 @@ The workers use the driver's cache folder (``$RAILVIB_CACHE`` or the platform's 
 which on a cluster of several machines must be on a shared file system.
 
 ``<output>/index.json`` (written atomically after every finished task) maps each case to its
-parameters, status (``pending``, ``done``, ``failed``), error message and run time, and each site
-to its mobility cache key. A case that raises records its error and the others go on. A rerun
+parameters, status (``pending``, ``done``, ``failed``), error message, run time and warnings,
+and each site to its mobility cache key. A case that raises records its error and the others go on. A rerun
 skips the cases whose status is ``done``, whose scenario is unchanged (SHA-256 of its JSON) and
 whose ``results.nc`` exists; failed and missing cases run again. Ctrl-C cancels the running
 tasks, writes the index and closes the cluster before the interrupt propagates.
+
+Each case's warnings (contact losses, a poor foundation fit, ...) travel back in its task
+result: they are kept in the index and printed with the case's line.
+
+A local cluster shuts down cleanly: a worker process that has run railvib holds a large heap
+(numba, SymPy, xarray), and the interpreter's finalisation runs several full garbage collections
+over it, 1-2.5 s on 2 cores and more under load; past the nanny's grace of 4 s the nanny kills
+the worker and logs "Worker process still alive after 4.0 seconds, killing". The workers of a
+local cluster freeze their heap when they close (:class:`FreezeHeapOnClose`), so finalisation
+skips those collections (measured on the default case: 1.4-1.9 s down to 0.35-0.5 s to exit).
+Workers of a scheduler given by address are left as they are.
 """
 
 from __future__ import annotations
@@ -35,6 +46,11 @@ from typing import Any
 from railvib.errors import InputError
 from railvib.sweep.spec import Case
 
+try:  # dask.distributed is an optional dependency at import time; the plugin needs its base
+    from distributed import WorkerPlugin as _WorkerPlugin
+except ImportError:  # pragma: no cover
+    _WorkerPlugin = object
+
 INDEX_NAME = "index.json"
 INDEX_VERSION = 1
 CASES_FOLDER = "cases"
@@ -49,6 +65,8 @@ class SweepRun:
     skipped: list[str] = field(default_factory=list)
     failed: dict[str, str] = field(default_factory=dict)
     sites: dict[str, dict] = field(default_factory=dict)
+    warnings: dict[str, list[str]] = field(default_factory=dict)
+    """The warnings of each case that ran and has any (contact losses, ...)."""
 
     @property
     def index_path(self) -> Path:
@@ -130,11 +148,12 @@ def run_case(data: dict, directory: str, cache_directory: str, base_directory: s
         from railvib.pipeline import run_scenario
         from railvib.scenario import scenario_from_dict
 
-        run_scenario(scenario_from_dict(data), directory, base_directory=base_directory,
-                     on_step=on_step)
+        results = run_scenario(scenario_from_dict(data), directory,
+                               base_directory=base_directory, on_step=on_step)
         on_step("", "")
         return {"status": "done", "error": None, "seconds": time.perf_counter() - start,
-                "step_seconds": steps}
+                "step_seconds": steps,
+                "warnings": json.loads(results.attrs.get("warnings", "[]") or "[]")}
     except Exception as error:  # recorded in the index, the others go on
         return {"status": "failed", "error": _message(error),
                 "seconds": time.perf_counter() - start, "step_seconds": steps}
@@ -210,14 +229,19 @@ def run_cases(cases: list[Case], output: str | Path, *, scheduler: str | None = 
                     + (f" ({result['error']})" if result.get("error") else ""))
             else:
                 entry = index["cases"][name]
+                warnings = result.get("warnings", [])
                 entry.update(status=result["status"], error=result.get("error"),
                              seconds=result.get("seconds"),
-                             step_seconds=result.get("step_seconds", {}))
+                             step_seconds=result.get("step_seconds", {}), warnings=warnings)
                 report.ran.append(name)
                 if result["status"] != "done":
                     report.failed[name] = result["error"]
-                say(f"{name} {result['status']}" + (f": {result['error']}"
-                                                    if result.get("error") else ""))
+                if warnings:
+                    report.warnings[name] = warnings
+                count = f" ({len(warnings)} warning{'s' if len(warnings) > 1 else ''})" \
+                    if warnings else ""
+                say(f"{name} {result['status']}{count}" + (f": {result['error']}"
+                                                           if result.get("error") else ""))
             save()
     except KeyboardInterrupt:
         client.cancel(list(futures))
@@ -254,7 +278,8 @@ def _initial_index(cases: list[Case], output: Path) -> dict:
             "status": "done" if done else "pending",
             "error": None if done else old.get("error") if old.get("status") == "failed" else None,
             "seconds": old.get("seconds") if done else None,
-            "step_seconds": old.get("step_seconds", {}) if done else {}}
+            "step_seconds": old.get("step_seconds", {}) if done else {},
+            "warnings": old.get("warnings", []) if done else []}
     return index
 
 
@@ -270,7 +295,25 @@ def _client(scheduler: str | None, workers: int | None):
     n_workers = workers if workers is not None else max(1, os.cpu_count() or 1)
     cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                            dashboard_address=None)
-    return Client(cluster), cluster
+    client = Client(cluster)
+    client.register_plugin(FreezeHeapOnClose())
+    return client, cluster
+
+
+class FreezeHeapOnClose(_WorkerPlugin):
+    """Worker plugin: when the worker closes, move every live object to the garbage collector's
+    permanent generation (:func:`gc.freeze`), so that the interpreter's finalisation does not
+    traverse the heap again and again and the process exits within the nanny's grace period
+    (module docstring). Nothing is frozen while the worker runs tasks."""
+
+    name = "railvib-freeze-heap-on-close"
+    idempotent = True
+
+    def teardown(self, worker) -> None:
+        import gc
+
+        gc.collect()    # what is garbage now is freed, not frozen
+        gc.freeze()
 
 
 def _message(error: BaseException) -> str:

@@ -93,3 +93,7 @@ def test_a_bad_maximum_speed_in_a_layout_is_an_input_error(change, message):
 def test_the_maximum_speed_does_not_change_the_compiled_structure():
     layout = preset_layout("t2000")
     assert dataclasses.replace(layout, maximum_speed=None).structure_key() == layout.structure_key()
+
+
+def test_the_library_shows_the_maximum_speed_with_its_source(t2000):
+    assert "maximum service speed 70 km/h (19.4 m/s); source: Wikipedia" in t2000.describe()

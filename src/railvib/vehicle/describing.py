@@ -22,7 +22,15 @@ def describe(vehicle) -> str:
     lines = [f"vehicle {layout.name} ({vehicle.loading}): {layout.description}",
              "half vehicle on one rail: masses, inertias and wheel loads below are per half "
              f"vehicle; total mass {vehicle.total_mass:.0f} kg (whole vehicle "
-             f"{2 * vehicle.total_mass:.0f} kg)", ""]
+             f"{2 * vehicle.total_mass:.0f} kg)"]
+    speed = layout.maximum_speed
+    if speed is not None:
+        from railvib.vehicle.service_speed import maximum_speed
+
+        label = f"source: {speed.source}" if speed.source else f"estimate: {speed.estimate}"
+        lines.append(f"maximum service speed {speed.value:g} {speed.unit} "
+                     f"({maximum_speed(layout):.3g} m/s); {label}")
+    lines.append("")
     inertia = [evaluate(b.pitch_inertia, values, field=b.name) for b in layout.bodies]
     lines += _table(("body", "mass [kg]", "pitch inertia [kg m^2]", "parent"),
                     [(b.name, f"{m:.1f}", f"{i:.1f}", b.parent or "-")

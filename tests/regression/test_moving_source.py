@@ -51,3 +51,15 @@ def test_the_quasi_static_displacement_peaks_as_the_vehicle_passes(moving_run):
     assert np.all((peak_time >= passage.min()) & (peak_time <= passage.max())), peak_time
     peak = displacement.max(axis=-1)
     assert peak[0] > peak[1] > 0
+
+
+@pytest.mark.slow
+def test_the_moving_source_flags_nothing_and_its_fixed_source_comparison_has_exact_zeros(moving_run):
+    """The receivers are on the plane y = y_defect, which is a plane of symmetry only for forces
+    that stay at the defect: the moving source's along-track velocity is a physical one, the
+    fixed source's beside it exactly zero."""
+    assert int(moving_run["zero_by_symmetry"].values.sum()) == 0
+    along = np.abs(moving_run["velocity"].sel(component="y").values).max(axis=-1)
+    vertical = np.abs(moving_run["velocity"].sel(component="z").values).max(axis=-1)
+    assert np.all(along > 1e-2 * vertical), along / vertical     # observed: 8 % and 1.8 %
+    assert np.all(moving_run["velocity_fixed_source"].sel(component="y").values == 0.0)

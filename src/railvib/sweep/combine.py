@@ -53,6 +53,10 @@ def combine_cases(cases: list[Case], output: str | Path) -> xr.Dataset | None:
                 if v.dims and set(v.dims) <= INDICATOR_DIMENSIONS]
         parts.append(dataset[keep].drop_attrs(deep=False))
         warnings.append(json.loads(dataset.attrs.get("warnings", "[]") or "[]"))
+    # a case done by an earlier railvib may lack a newer variable (zero_by_symmetry): keep
+    # what every case has
+    common = set.intersection(*(set(part.data_vars) for part in parts))
+    parts = [part[[n for n in part.data_vars if n in common]] for part in parts]
     combined = xr.concat(parts, dim="case", data_vars="all", coords="minimal",
                          compat="override", join="outer", combine_attrs="drop_conflicts")
     combined = combined.assign_coords(

@@ -96,6 +96,10 @@ def test_a_component_zero_by_symmetry_reads_so_and_no_level_is_minus_infinity():
         assert isinstance(row["ppv_vector [m/s]"], float)  # a receiver's value, not a component's
     assert all(isinstance(row["ppv [m/s]"], float) for row in rows if row["component"] != "y")
     assert not any(key.startswith("zero_by_symmetry") for key in rows[0])
+    # the flag rules the levels even for a caller that left round-off in the velocity
+    noisy = indicator_dataset(_velocity(None), zero_by_symmetry=zero)
+    assert np.all(np.isnan(noisy["vdb"].sel(component="y").values))
+    assert np.all(np.isfinite(noisy["vdb"].sel(component="x").values))
 
 
 def test_an_exactly_zero_signal_that_is_not_flagged_has_nan_levels_not_minus_infinity():

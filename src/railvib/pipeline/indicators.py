@@ -29,7 +29,6 @@ LEVELS = ("vdb", "band_level", "band_level_max_running")
 """The indicators in dB: NaN for a zero signal (the level of 0 is -inf)."""
 
 
-
 def acceleration_of(velocity: xr.DataArray) -> xr.DataArray:
     """Acceleration [m/s^2] of a band-limited velocity [m/s] by spectral differentiation (i omega
     times the spectrum, zero-padded to twice the record so the ends do not wrap)."""
@@ -69,19 +68,21 @@ def indicator_dataset(velocity: xr.DataArray, *, frequency_min: float = 1.0,
         result[f"din4150_3_{name}"] = check[name]
     result["din4150_3_passed"] = check["passed"].astype(np.int8).assign_attrs(
         units="1", long_name=check["passed"].attrs["long_name"] + " (1 = yes)")
+    flag = xr.DataArray(np.zeros(velocity.shape[:2], dtype=bool) if zero_by_symmetry is None
+                        else np.asarray(zero_by_symmetry, dtype=bool),
+                        dims=("receiver", "component"),
+                        coords={"receiver": velocity["receiver"],
+                                "component": velocity["component"]})
     for name in LEVELS:
         if name in result:
             level = result[name]
-            result[name] = level.where(level > -np.inf).assign_attrs(
+            result[name] = level.where((level > -np.inf) & ~flag).assign_attrs(
                 level.attrs, comment="NaN where the velocity is zero (by symmetry: see "
                                      f"{ZERO_BY_SYMMETRY_NAME}); the level of 0 is not a number")
     if zero_by_symmetry is not None:
-        flag = np.asarray(zero_by_symmetry, dtype=bool)
-        result[ZERO_BY_SYMMETRY_NAME] = xr.DataArray(
-            flag.astype(np.int8), dims=("receiver", "component"),
-            coords={"receiver": velocity["receiver"], "component": velocity["component"]},
-            attrs={"units": "1", "long_name": "component zero by symmetry of the track and the "
-                   "load (1 = yes): written as 0, its levels in dB as NaN"})
+        result[ZERO_BY_SYMMETRY_NAME] = flag.astype(np.int8).assign_attrs(
+            units="1", long_name="component zero by symmetry of the track and the load "
+                                 "(1 = yes): written as 0, its levels in dB as NaN")
     dataset = xr.Dataset(result)
     dataset["band_label"].attrs.update(units="", long_name="nominal band label")
     for name in ("nominal_frequency", "lower_frequency", "upper_frequency"):

@@ -227,6 +227,8 @@ def _group_ends(group: int, *, within: float) -> bool:
     return False
 
 
+# the module's cluster may hold the dashboard port the second local cluster asks for
+@pytest.mark.filterwarnings("ignore:Port .* is already in use:UserWarning")
 def test_the_local_cluster_freezes_its_workers_heap_only_when_they_close(sweep_cache):
     """The fix of "Worker process still alive after 4.0 seconds, killing": the workers of a local
     cluster get the plugin that freezes the heap as they close, so their finalisation is quick."""

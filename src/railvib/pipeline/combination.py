@@ -6,6 +6,12 @@ Fixed source (the paper's method, ``analysis.source_model = "fixed"``): every wh
 force acts at the position of the first located defect, ``y_d``. Moving source (``"moving"``):
 every wheel force, and with ``contributions = ["dynamic", "quasi_static"]`` every static axle
 load, travels with the vehicle (:mod:`railvib.pipeline.moving`).
+
+Components that vanish by symmetry (:func:`railvib.propagation.zero_by_symmetry`: along the
+track on the plane y = y_d of the fixed source; transverse on the track axis under both rails)
+are set to exact zeros in the fixed source's velocity (also ``velocity_fixed_source`` of a moving
+source) and flagged in ``zero_by_symmetry``; their levels in dB are NaN, never -inf
+(:mod:`railvib.pipeline.indicators`).
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from railvib.pipeline.forces import output_sampling
 from railvib.pipeline.models import Models
 from railvib.pipeline.warnings import run_warnings
 from railvib.scenario import Scenario
+from railvib.vehicle.layout import wheel_labels
 
 COORDINATE_LABELS = {
     "receiver": ("", "receiver"),
@@ -44,7 +51,7 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
     from scipy.signal import resample_poly
 
     from railvib.pipeline.indicators import indicator_dataset
-    from railvib.propagation import receiver_velocity_fixed
+    from railvib.propagation import receiver_velocity_fixed, zero_by_symmetry
 
     time_step = float(forces.attrs["time_step"])
     up, down = output_sampling(scenario, time_step)
@@ -53,6 +60,9 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
     output_step = time_step * down / up
     velocity = receiver_velocity_fixed(resampled, output_step, mobilities["mobility"].values,
                                        mobilities["frequency"].values, per_wheel=False)
+    zero = zero_by_symmetry(np.stack([mobilities[f"receiver_{axis}"].values for axis in "xyz"],
+                                     axis=-1), load=str(mobilities.attrs.get("load", "both_rails")))
+    velocity[zero] = 0.0                      # exact, where the model gives round-off
     time = forces["time"].values[0] + output_step * np.arange(velocity.shape[-1])
     labels = [r.label for r in scenario.receivers]
     coords = {"receiver": ("receiver", labels, {"units": "", "long_name": "receiver"}),
@@ -84,8 +94,12 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
         if quasi_static is not None:
             extra.append(labelled(quasi_static, "ground velocity (quasi-static contribution, "
                                   "moving source)", "velocity_quasi_static"))
+    # the moving source's velocity: the motion breaks the symmetry in y, and its wavenumber
+    # mobilities do not record their load case, so nothing is flagged
+    moving = wavenumber_mobilities is not None
     indicators = indicator_dataset(velocity_da, frequency_min=scenario.analysis.frequency_min,
-                                   frequency_max=scenario.analysis.frequency_max)
+                                   frequency_max=scenario.analysis.frequency_max,
+                                   zero_by_symmetry=np.zeros_like(zero) if moving else zero)
     dataset = _merge_results(forces, mobilities, velocity_da, indicators, scenario, models, extra)
     dataset.attrs["source_model"] = scenario.analysis.source_model
     if wavenumber_mobilities is not None:
@@ -112,6 +126,9 @@ def _merge_results(forces, mobilities, velocity, indicators, scenario, models,
     dataset["wheel_start"] = ("wheel", forces["wheel_position"].values[:, 0],
                               {"units": "m", "long_name": "position of each wheel along the "
                                "track at the first time"})
+    dataset = dataset.assign_coords(wheel_label=("wheel", wheel_labels(models.vehicle.layout),
+                                                 {"units": "", "long_name": "wheel, by axle and "
+                                                  "the body that carries it"}))
     for name, (units, long_name) in COORDINATE_LABELS.items():
         if name in dataset.coords:
             dataset[name].attrs.update(units=units, long_name=long_name)

@@ -27,6 +27,11 @@ Wavenumber along the track
     so that a wave :math:`e^{i(\omega t - k y)}` travelling towards +y sits at :math:`k_y = +k`.
     The same sign and :math:`2\pi` placement hold for :math:`k_x`.
 
+Rails
+    The two rails are at :math:`x = \pm w/2` (gauge w). A defect on one rail
+    (``rails = "one"``) is on the rail at :math:`x = +w/2`, so receivers with x > 0 are on the
+    defect's side (:data:`RAILS`).
+
 Arrays
     Time or frequency is the last axis. Labelled results use fixed dimension names: ``time``,
     ``frequency``, ``receiver``, ``component``, ``band``, ``wheel``, ``case``.
@@ -47,6 +52,10 @@ DEPTH = Quantity(unit="m", ge=0, description="depth below the ground surface")
 
 COMPONENTS = ("x", "y", "z")
 """Component names, in this order, for every 3-component quantity."""
+
+RAILS = {"both": "on both rails (the same profile on each: the symmetric load)",
+         "one": "on one rail, the one at x = +gauge/2 (receivers with x > 0 are on its side)"}
+"""Which rails a defect is on, by the scenario's word (``rails = "both"`` or ``"one"``)."""
 
 GRAVITY = 9.81
 """Acceleration of gravity [m/s^2]."""

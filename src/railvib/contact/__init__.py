@@ -43,8 +43,11 @@ def from_scenario_fields(type: str, **fields):
 
 
 def from_scenario(section):
-    """The defect of a validated scenario defect section (pydantic model or mapping)."""
+    """The defect of a validated scenario defect section (pydantic model or mapping). Its
+    ``rails`` (which rails it is on) is where the load goes, not geometry: the pipeline reads
+    it from the section, the defect object does not carry it."""
     values = dict(section) if isinstance(section, dict) else section.model_dump()
+    values.pop("rails", None)
     return from_scenario_fields(values.pop("type"), **values)
 
 

@@ -26,7 +26,9 @@ def write_summary_csv(rows: Iterable[Mapping[str, object]], path: str | Path) ->
 
 def summary_rows(dataset) -> list[dict[str, object]]:
     """One row per receiver (and component) with every scalar indicator of the dataset: the
-    variables whose dimensions are ``(receiver,)`` or ``(receiver, component)``."""
+    variables whose dimensions are ``(receiver,)`` or ``(receiver, component)``. A run with a
+    defect on one rail labels each receiver's side of the track (coordinate
+    ``receiver_side``, column ``side``)."""
     names = [n for n, v in dataset.data_vars.items()
              if v.dims in (("receiver",), ("receiver", "component"))]
     if not names or "receiver" not in dataset.dims:
@@ -36,6 +38,8 @@ def summary_rows(dataset) -> list[dict[str, object]]:
     for i, receiver in enumerate(dataset["receiver"].values):
         for j, component in enumerate(components):
             row: dict[str, object] = {"receiver": str(receiver)}
+            if "receiver_side" in dataset.coords:
+                row["side"] = str(dataset["receiver_side"].values[i])
             if component is not None:
                 row["component"] = str(component)
             for name in names:

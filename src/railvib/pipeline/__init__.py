@@ -25,6 +25,11 @@ Moving source (``"moving"``, beyond the paper): every wheel force, and with
 ``contributions = ["dynamic", "quasi_static"]`` every static axle load, travels with the vehicle;
 step 4 then also computes the mobilities on a (k_y, f) grid and step 5 combines them in the
 wavenumber domain (:mod:`railvib.pipeline.moving`, :mod:`railvib.propagation.moving_source`).
+
+Defects on one rail (``rails = "one"``, the rail at x = +gauge/2; :mod:`railvib.pipeline.rails`):
+the steps run per load case, a unit force on each rail or on that one rail, as the defects need
+them: a half-vehicle simulation per rail, the mobilities of each load case (cached apart), and
+each wheel's dynamic force split between them.
 """
 
 from __future__ import annotations
@@ -43,15 +48,19 @@ from railvib.pipeline.mobilities import (
     compute_wavenumber_mobilities,
     mobility_frequencies,
     receiver_points,
+    run_mobilities,
+    run_wavenumber_mobilities,
 )
 from railvib.pipeline.models import Models, build_models
 from railvib.pipeline.outputs import write_outputs
+from railvib.pipeline.rails import rail_forces, rail_foundations
 from railvib.scenario import Scenario
 
 __all__ = ["STEPS", "Models", "build_models", "combine", "compute_forces", "compute_mobilities",
            "compute_wavenumber_mobilities", "mobility_frequencies", "output_sampling",
-           "receiver_points", "run_scenario", "simulation_time_step", "site_foundation",
-           "summary_rows", "track_foundation", "write_outputs"]
+           "rail_forces", "rail_foundations", "receiver_points", "run_mobilities",
+           "run_scenario", "run_wavenumber_mobilities", "simulation_time_step",
+           "site_foundation", "summary_rows", "track_foundation", "write_outputs"]
 
 STEPS = {
     "models": "build the soil, track, vehicle and defect models",
@@ -75,15 +84,17 @@ def run_scenario(scenario: Scenario, output_directory: str | Path, *,
     step("models")
     models = build_models(scenario, base_directory=base_directory)
     step("foundation")
-    foundation = track_foundation(models)
+    foundations = rail_foundations(models)
     step("forces")
-    forces = compute_forces(scenario, models, foundation)
+    forces = rail_forces(scenario, models, foundations)
     step("mobilities")
-    mobilities = compute_mobilities(scenario, models)
-    wavenumber = compute_wavenumber_mobilities(scenario, models)
+    mobilities = run_mobilities(scenario, models)
+    wavenumber = run_wavenumber_mobilities(scenario, models)
     step("combination")
     dataset = combine(scenario, models, forces, mobilities, wavenumber)
     step("outputs")
+    names = {"both_rails": "mobility", "one_rail": "mobility_one_rail"}
     write_outputs(scenario, dataset, output_directory,
-                  cache_keys={"mobility": str(mobilities.attrs.get("cache_key", ""))})
+                  cache_keys={names[load]: str(table.attrs.get("cache_key", ""))
+                              for load, table in mobilities.items()})
     return dataset

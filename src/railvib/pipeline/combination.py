@@ -6,6 +6,10 @@ Fixed source (the paper's method, ``analysis.source_model = "fixed"``): every wh
 force acts at the position of the first located defect, ``y_d``. Moving source (``"moving"``):
 every wheel force, and with ``contributions = ["dynamic", "quasi_static"]`` every static axle
 load, travels with the vehicle (:mod:`railvib.pipeline.moving`).
+
+Defects on one rail (:mod:`railvib.pipeline.rails`): each wheel's dynamic force is split by load
+case, the part both rails share over the symmetric mobility and what the one-rail defects add
+over the one-rail mobility, and the velocities of the parts add up.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import xarray as xr
 
 from railvib.pipeline.forces import output_sampling
 from railvib.pipeline.models import Models
+from railvib.pipeline.rails import OTHER_RAIL_FORCE, force_parts, rails_case, receiver_sides
 from railvib.pipeline.warnings import run_warnings
 from railvib.scenario import Scenario
 
@@ -32,10 +37,21 @@ COORDINATE_LABELS = {
 
 
 
+def by_load(mobilities) -> dict[str, xr.Dataset]:
+    """Mobility datasets by load case: a mapping as it is, one dataset under its ``load``
+    attribute (``both_rails`` where it has none)."""
+    if isinstance(mobilities, xr.Dataset):
+        return {str(mobilities.attrs.get("load", "both_rails")): mobilities}
+    return dict(mobilities)
+
+
 def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
-            mobilities: xr.Dataset, wavenumber_mobilities: xr.Dataset | None = None
-            ) -> xr.Dataset:
+            mobilities, wavenumber_mobilities=None) -> xr.Dataset:
     """Receiver velocities (step 3) and indicators, as one labelled dataset.
+
+    `mobilities` (and for the moving source `wavenumber_mobilities`) are the mobility datasets
+    by load case (:func:`railvib.pipeline.mobilities.run_mobilities`), or the one dataset of a
+    run with every defect on both rails.
 
     Fixed source: ``velocity`` is the dynamic contribution with every force at the defect.
     Moving source: ``velocity`` is the sum of the contributions the scenario asks for, also
@@ -46,13 +62,27 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
     from railvib.pipeline.indicators import indicator_dataset
     from railvib.propagation import receiver_velocity_fixed
 
+    mobilities = by_load(mobilities)
     time_step = float(forces.attrs["time_step"])
     up, down = output_sampling(scenario, time_step)
-    dynamic = forces["dynamic_force"].values
-    resampled = resample_poly(dynamic, up, down, axis=-1) if (up, down) != (1, 1) else dynamic
+
+    def resampled(values):
+        return resample_poly(values, up, down, axis=-1) if (up, down) != (1, 1) else values
+
+    other = forces[OTHER_RAIL_FORCE].values if OTHER_RAIL_FORCE in forces else None
+    parts = force_parts(forces, resampled(forces["dynamic_force"].values),
+                        None if other is None else resampled(other))
     output_step = time_step * down / up
-    velocity = receiver_velocity_fixed(resampled, output_step, mobilities["mobility"].values,
-                                       mobilities["frequency"].values, per_wheel=False)
+    velocity = None
+    missing = [load for load in parts if load not in mobilities]
+    if missing:
+        raise ValueError(f"combine: the defects need the mobilities of the load case "
+                         f"{', '.join(missing)} (railvib.pipeline.run_mobilities computes them)")
+    for load, part in parts.items():
+        table = mobilities[load]
+        part_velocity = receiver_velocity_fixed(part, output_step, table["mobility"].values,
+                                                table["frequency"].values, per_wheel=False)
+        velocity = part_velocity if velocity is None else velocity + part_velocity
     time = forces["time"].values[0] + output_step * np.arange(velocity.shape[-1])
     labels = [r.label for r in scenario.receivers]
     coords = {"receiver": ("receiver", labels, {"units": "", "long_name": "receiver"}),
@@ -70,8 +100,8 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
     else:
         from railvib.pipeline.moving import moving_source_velocity
 
-        quasi_static, dynamic = moving_source_velocity(scenario, forces, resampled, output_step,
-                                                       wavenumber_mobilities)
+        quasi_static, dynamic = moving_source_velocity(scenario, forces, parts, output_step,
+                                                       by_load(wavenumber_mobilities))
         parts = [p for p in (quasi_static, dynamic) if p is not None]
         names = " + ".join(c.replace("_", "-") for c in scenario.analysis.contributions)
         velocity_da = labelled(sum(parts), f"ground velocity (moving source: {names})",
@@ -89,21 +119,43 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
     dataset = _merge_results(forces, mobilities, velocity_da, indicators, scenario, models, extra)
     dataset.attrs["source_model"] = scenario.analysis.source_model
     if wavenumber_mobilities is not None:
+        table = next(iter(by_load(wavenumber_mobilities).values()))
         dataset.attrs.update(
-            moving_period_length=float(wavenumber_mobilities.attrs["moving_period_length"]),
-            moving_wavenumber_step=float(wavenumber_mobilities.attrs["wavenumber_step"]),
-            moving_wavenumber_max=float(wavenumber_mobilities["wavenumber"].values[-1]))
+            moving_period_length=float(table.attrs["moving_period_length"]),
+            moving_wavenumber_step=float(table.attrs["wavenumber_step"]),
+            moving_wavenumber_max=float(table["wavenumber"].values[-1]))
     return dataset
+
+
+MOBILITY_NAMES = {"both_rails": ("mobility", "track_receptance", "unit force on each rail"),
+                  "one_rail": ("mobility_one_rail", "track_receptance_one_rail",
+                               "unit force on the rail at x = +gauge/2")}
+"""The results' names of each load case's transfer mobility and track receptance."""
+
+
+def _mobility_variables(mobilities: dict[str, xr.Dataset], receivers) -> list[xr.Dataset]:
+    """The mobilities and receptances of every load case, under their results' names; the
+    symmetric case's keep the names and labels they have always had."""
+    out = []
+    for load, table in mobilities.items():
+        mobility, receptance, words = MOBILITY_NAMES[load]
+        part = table[["mobility", "track_receptance"]].assign_coords(receiver=receivers)
+        if load != "both_rails":
+            part = part.rename({"mobility": mobility, "track_receptance": receptance})
+            for name in (mobility, receptance):
+                part[name].attrs["long_name"] = f"{part[name].attrs.get('long_name', name)} " \
+                                                f"({words})"
+        out.append(part)
+    return out
 
 
 def _merge_results(forces, mobilities, velocity, indicators, scenario, models,
                    extra=()) -> xr.Dataset:
-    keep = ["contact_force", "dynamic_force", "static_wheel_load", "loss_wheel", "loss_start",
-            "loss_end"]
+    keep = ["contact_force", "dynamic_force", OTHER_RAIL_FORCE, "static_wheel_load",
+            "loss_wheel", "loss_start", "loss_end"]
     force_part = forces[[n for n in keep if n in forces]].rename({"time": "force_time"})
-    mobility_part = mobilities[["mobility", "track_receptance"]].assign_coords(
-        receiver=velocity["receiver"].values)
-    dataset = xr.merge([force_part, mobility_part, velocity.to_dataset(),
+    mobility_parts = _mobility_variables(mobilities, velocity["receiver"].values)
+    dataset = xr.merge([force_part, *mobility_parts, velocity.to_dataset(),
                         *(e.to_dataset() for e in extra), indicators],
                        combine_attrs="drop_conflicts")
     dataset.attrs = {}
@@ -124,8 +176,15 @@ def _merge_results(forces, mobilities, velocity, indicators, scenario, models,
         simulation_time_step=float(forces.attrs["time_step"]),
         foundation_source=str(forces.attrs.get("foundation_source", "")),
         foundation_fitting_error=float(forces.attrs.get("foundation_fitting_error", np.nan)),
-        mobility_ky_relative_error=float(mobilities.attrs.get("ky_relative_error", np.nan)),
+        mobility_ky_relative_error=max(float(m.attrs.get("ky_relative_error", np.nan))
+                                       for m in mobilities.values()),
         source_position=models.source_position,
         notes="; ".join(models.notes),
         warnings=json.dumps(run_warnings(scenario, models, forces, mobilities)))
+    case = rails_case(models)
+    if case != "both":       # a run with every defect on both rails gains nothing
+        dataset.attrs["rails"] = case
+        dataset = dataset.assign_coords(receiver_side=(
+            "receiver", receiver_sides([r.x for r in scenario.receivers]),
+            {"units": "", "long_name": "side of the track: the defect rail's is x > 0"}))
     return dataset

@@ -2,9 +2,12 @@
 receivers (:func:`railvib.track_soil.transfer_mobility_dataset`), and for the moving source
 also on a (k_y, f) grid (:mod:`railvib.pipeline.moving`).
 
-Both depend only on the site, the track and the receivers, and cost most of a run: they are
-cached on disk by content hash (:func:`railvib.cache.cached`), so a new speed, defect or
-vehicle reuses them. The kernels of :mod:`railvib.track_soil` compute; caching happens here.
+Both depend only on the site, the track, the receivers and the load case (a unit force on each
+rail, ``"both_rails"``, or on the rail at x = +gauge/2, ``"one_rail"``), and cost most of a run:
+they are cached on disk by content hash (:func:`railvib.cache.cached`, the load case in the key),
+so a new speed, defect or vehicle reuses them. A run computes the load cases its defects need
+(:mod:`railvib.pipeline.rails`: :func:`run_mobilities`, :func:`run_wavenumber_mobilities`).
+The kernels of :mod:`railvib.track_soil` compute; caching happens here.
 """
 
 from __future__ import annotations
@@ -50,15 +53,26 @@ def transfer_mobilities(track, soil, frequency, receivers, *, load: str = "both_
         n_element=n_element), cache=cache)
 
 
-def compute_mobilities(scenario: Scenario, models: Models) -> xr.Dataset:
-    """Transfer mobilities from the source to the receivers (step 2), cached on disk."""
+def compute_mobilities(scenario: Scenario, models: Models, *, load: str = "both_rails"
+                       ) -> xr.Dataset:
+    """Transfer mobilities from the source to the receivers (step 2) for the load case `load`,
+    cached on disk."""
     return transfer_mobilities(models.track, models.soil, mobility_frequencies(scenario),
-                               receiver_points(scenario, models))
+                               receiver_points(scenario, models), load=load)
 
 
-def compute_wavenumber_mobilities(scenario: Scenario, models: Models) -> xr.Dataset | None:
-    """The moving source's mobilities on a (k_y, f) grid (:mod:`railvib.pipeline.moving`),
-    cached on disk; None for the fixed source."""
+def run_mobilities(scenario: Scenario, models: Models) -> dict[str, xr.Dataset]:
+    """The transfer mobilities of every load case the run's defects need, by load case
+    (:func:`railvib.pipeline.rails.force_loads`)."""
+    from railvib.pipeline.rails import force_loads
+
+    return {load: compute_mobilities(scenario, models, load=load) for load in force_loads(models)}
+
+
+def compute_wavenumber_mobilities(scenario: Scenario, models: Models, *,
+                                  load: str = "both_rails") -> xr.Dataset | None:
+    """The moving source's mobilities on a (k_y, f) grid (:mod:`railvib.pipeline.moving`) for
+    the load case `load`, cached on disk; None for the fixed source."""
     if scenario.analysis.source_model != "moving":
         return None
     from railvib.pipeline.moving import wavenumber_mobilities
@@ -67,6 +81,17 @@ def compute_wavenumber_mobilities(scenario: Scenario, models: Models) -> xr.Data
     points = np.array([[r.x, r.z] for r in scenario.receivers], dtype=float)
     period = scenario.analysis.moving_period_length
     inputs = {"track": models.track, "soil": models.soil, "frequency": frequency,
-              "receivers": points, "moving_period_length": float(period)}
+              "receivers": points, "moving_period_length": float(period), "load": load}
     return cached("track_soil_mobility_wavenumber", inputs, lambda: wavenumber_mobilities(
-        models.track, models.soil, frequency, points, period_length=period))
+        models.track, models.soil, frequency, points, period_length=period, load=load))
+
+
+def run_wavenumber_mobilities(scenario: Scenario, models: Models) -> dict[str, xr.Dataset] | None:
+    """The moving source's (k_y, f) mobilities of every load case the run needs
+    (:func:`railvib.pipeline.rails.wavenumber_loads`); None for the fixed source."""
+    if scenario.analysis.source_model != "moving":
+        return None
+    from railvib.pipeline.rails import wavenumber_loads
+
+    return {load: compute_wavenumber_mobilities(scenario, models, load=load)
+            for load in wavenumber_loads(scenario, models)}

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 from railvib.errors import InputError
 from railvib.scenario import Scenario
-from railvib.scenario.defects import defect_location
+from railvib.scenario.defects import defect_location, defect_rails
 
 if TYPE_CHECKING:
     from railvib.soil import SoilProfile
@@ -35,6 +35,10 @@ class Models:
     """y [m] of the first located defect, where the fixed source acts."""
     notes: list[str] = field(default_factory=list)
     """What the model set-up had to decide, for the run's warnings."""
+    rails: list[str] = field(default_factory=list)
+    """Which rails each defect is on, ``"both"`` or ``"one"`` (the rail at x = +gauge/2), in
+    the order of `defects`; empty: every defect on both rails
+    (:mod:`railvib.pipeline.rails`)."""
 
 
 def build_models(scenario: Scenario, *, base_directory: str | Path | None = None) -> Models:
@@ -68,4 +72,4 @@ def build_models(scenario: Scenario, *, base_directory: str | Path | None = None
         notes.append(f"fixed source: all wheel forces act at the first defect, y = {located[0]:g} m")
     return Models(soil=soil, track=track, vehicle=vehicle, defects=defects,
                   foundation=foundation, source_position=located[0] if located else 0.0,
-                  notes=notes)
+                  notes=notes, rails=[defect_rails(d, analysis.rails) for d in scenario.defect])

@@ -60,10 +60,12 @@ def wavenumber_cut(frequency, *, slowest_shear_speed: float, clearance: float) -
     return SHEAR_MARGIN * omega / slowest_shear_speed + EVANESCENT_DECAY / clearance
 
 
-def wavenumber_mobilities(track, soil, frequency, receivers, *, period_length: float
-                          ) -> xr.Dataset:
+def wavenumber_mobilities(track, soil, frequency, receivers, *, period_length: float,
+                          load: str = "both_rails") -> xr.Dataset:
     """M̃ on the uniform grid k = 0, Δk, ... for every receiver's (x, z) [m] (`receivers`, shape
-    (n_receiver, 2)), zero above k_cut(f), at `frequency` [Hz]; Δk = 2π / `period_length`.
+    (n_receiver, 2)), zero above k_cut(f), at `frequency` [Hz]; Δk = 2π / `period_length`;
+    `load` is the load case (a unit force on each rail, ``"both_rails"``, or on the rail at
+    x = +gauge/2, ``"one_rail"``).
 
     Returns a Dataset with ``mobility_wavenumber`` (receiver, component, wavenumber,
     frequency) [m²/(N s)], coordinates ``wavenumber`` [rad/m] and ``frequency`` [Hz], and the
@@ -86,7 +88,7 @@ def wavenumber_mobilities(track, soil, frequency, receivers, *, period_length: f
     for band in np.array_split(np.arange(frequency.size), min(MOBILITY_BANDS, frequency.size)):
         n_band = math.floor(cut[band].max() / step) + 1
         part = transfer_mobility_wavenumber(track, soil, frequency[band], receivers,
-                                            wavenumber[:n_band])
+                                            wavenumber[:n_band], load=load)
         table[:, :, :n_band, band] = part["mobility_wavenumber"].values
     return xr.Dataset(
         {"mobility_wavenumber": (("receiver", "component", "wavenumber", "frequency"), table,
@@ -95,27 +97,40 @@ def wavenumber_mobilities(track, soil, frequency, receivers, *, period_length: f
         coords={"wavenumber": ("wavenumber", wavenumber,
                                {"units": "rad/m", "long_name": "wavenumber along the track"}),
                 "frequency": ("frequency", frequency, {"units": "Hz", "long_name": "frequency"})},
-        attrs={"accuracy_note": part.attrs["accuracy_note"],
+        attrs={"accuracy_note": part.attrs["accuracy_note"], "load": load,
                "moving_period_length": float(period), "wavenumber_step": step})
 
 
-def moving_source_velocity(scenario, forces: xr.Dataset, resampled_forces, output_step: float,
-                           mobilities: xr.Dataset):
+def moving_source_velocity(scenario, forces: xr.Dataset, force_parts: dict, output_step: float,
+                           mobilities: dict):
     """Receiver velocities [m/s] of the moving source, (n_receiver, 3, n_time_out) each:
-    ``(quasi_static, dynamic)``, either None when ``analysis.contributions`` leaves it out."""
+    ``(quasi_static, dynamic)``, either None when ``analysis.contributions`` leaves it out.
+
+    `force_parts` are the dynamic wheel forces by load case, sampled every `output_step` [s]
+    (:func:`railvib.pipeline.rails.force_parts`), `mobilities` the (k_y, f) mobilities by load
+    case (:func:`wavenumber_mobilities`); each part moves over its load case's mobility, the
+    static axle loads over the symmetric one (both rails)."""
     from railvib.propagation import full_wavenumber_grid, receiver_velocity_moving
 
     analysis = scenario.analysis
-    full, wavenumber = full_wavenumber_grid(mobilities["mobility_wavenumber"].values,
-                                            mobilities["wavenumber"].values)
     want_static = "quasi_static" in analysis.contributions
     want_dynamic = "dynamic" in analysis.contributions
-    dynamic_force = resampled_forces if want_dynamic else np.zeros_like(resampled_forces)
-    static_load = forces["static_wheel_load"].values if want_static else None
-    result = receiver_velocity_moving(
-        dynamic_force, output_step, full, wavenumber, mobilities["frequency"].values,
-        speed=analysis.speed, wheel_position=forces["wheel_position"].values[:, 0],
-        receiver_position=[r.y for r in scenario.receivers], static_load=static_load,
-        period_length=float(mobilities.attrs["moving_period_length"]))
-    return (result.quasi_static if want_static else None,
-            result.dynamic if want_dynamic else None)
+    zero = np.zeros_like(next(iter(force_parts.values())))
+    calls = {load: [part, None] for load, part in force_parts.items()} if want_dynamic else {}
+    if want_static:
+        calls.setdefault("both_rails", [zero, None])[1] = forces["static_wheel_load"].values
+    quasi_static = dynamic = None
+    for load, (force, static_load) in calls.items():
+        table = mobilities[load]
+        full, wavenumber = full_wavenumber_grid(table["mobility_wavenumber"].values,
+                                                table["wavenumber"].values)
+        result = receiver_velocity_moving(
+            force, output_step, full, wavenumber, table["frequency"].values,
+            speed=analysis.speed, wheel_position=forces["wheel_position"].values[:, 0],
+            receiver_position=[r.y for r in scenario.receivers], static_load=static_load,
+            period_length=float(table.attrs["moving_period_length"]))
+        if static_load is not None:
+            quasi_static = result.quasi_static
+        if want_dynamic:
+            dynamic = result.dynamic if dynamic is None else dynamic + result.dynamic
+    return quasi_static, dynamic

@@ -10,6 +10,8 @@ at the top of ``report.html`` and printed by ``railvib run``:
 * a k_y integral of the transfer mobilities whose error estimate exceeds the asked tolerance;
 * the fixed source at a speed that is no longer small against the slowest Rayleigh wave
   (above :data:`FIXED_SOURCE_SPEED_RATIO` of it), where the motion of the forces matters;
+* defects on one rail whose time-domain track has a foundation fitted under a load on both
+  rails (:func:`railvib.pipeline.rails.rail_foundations`);
 * the notes of the model set-up (several defects with a fixed source, ...).
 """
 
@@ -58,11 +60,20 @@ def run_warnings(scenario, models, forces, mobilities) -> list[str]:
         out.append(f"the lumped foundation follows the 2.5D track receptance with an error of "
                    f"{error:.1%} (above {FOUNDATION_ERROR_LIMIT:.0%}): the forces rest on a "
                    "poorer track model; give the foundation explicitly or check the site")
-    achieved = float(mobilities.attrs.get("ky_relative_error", np.nan))
-    asked = float(mobilities.attrs.get("tolerance", np.nan))
-    if np.isfinite(achieved) and np.isfinite(asked) and achieved > asked:
-        out.append(f"the k_y integral of the transfer mobilities reached an estimated error of "
-                   f"{achieved:.2g}, above the tolerance {asked:.2g}")
+    if forces.attrs.get("rails", "both") != "both" and forces.attrs.get(
+            "foundation_source") == "fitted" and forces.attrs.get("foundation_load") != "one_rail":
+        out.append("defects on one rail: the time-domain track's foundation is fitted to the "
+                   "receptance under a load on both rails (the fit under a one-rail load is not "
+                   "available yet), so the wheel forces rest on the symmetric track")
+    tables = mobilities.values() if isinstance(mobilities, dict) else [mobilities]
+    for table in tables:
+        achieved = float(table.attrs.get("ky_relative_error", np.nan))
+        asked = float(table.attrs.get("tolerance", np.nan))
+        if np.isfinite(achieved) and np.isfinite(asked) and achieved > asked:
+            load = table.attrs.get("load", "both_rails")
+            out.append(f"the k_y integral of the transfer mobilities reached an estimated "
+                       f"error of {achieved:.2g}, above the tolerance {asked:.2g}"
+                       + ("" if load == "both_rails" else f" (load case {load})"))
     slowest = min(models.soil.layers, key=lambda layer: layer.shear_wave_velocity)
     rayleigh = float(halfspace_rayleigh_velocity(slowest.shear_wave_velocity,
                                                  slowest.compression_wave_velocity))

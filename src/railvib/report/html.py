@@ -44,6 +44,7 @@ def build_report(dataset: xr.Dataset, directory: str | Path, *, figures: bool = 
              f"conventions: {html.escape(dataset.attrs.get('railvib_conventions', ''))}</p>"]
     if scenario.get("description"):
         parts.append(f"<p>{html.escape(scenario['description'])}</p>")
+    parts.append(_rails(dataset))
     parts.append(_warnings(dataset))
     parts.append(_indicator_table(dataset))
     parts.append("<h2>Variables</h2>" + _variable_table(dataset))
@@ -97,6 +98,24 @@ STANDARDS = {
     "din4150_3_passed": "1 when the PPV is within the DIN 4150-3 guideline value",
 }
 """The standard behind each indicator of the summary, as the report's legend states it."""
+
+
+RAILS_TEXT = {
+    "one": "Every defect is on one rail, the one at x = +gauge/2: receivers at x > 0 are on the "
+           "defect rail's side (column side), and the wheel forces drive the mobility of a unit "
+           "force on that rail (mobility_one_rail).",
+    "mixed": "Some defects are on one rail (x = +gauge/2), the others on both: receivers at "
+             "x > 0 are on the defect rail's side (column side); the forces both rails share "
+             "drive the mobility of a unit force on each rail (mobility), what the one-rail "
+             "defects add drives that of a unit force on the rail at x = +gauge/2 "
+             "(mobility_one_rail).",
+}
+"""The report's sentence on the rails the defects are on (none when every one is on both)."""
+
+
+def _rails(dataset: xr.Dataset) -> str:
+    text = RAILS_TEXT.get(str(dataset.attrs.get("rails", "both")))
+    return f"<p class='rails'>{html.escape(text)}</p>" if text else ""
 
 
 def _warnings(dataset: xr.Dataset) -> str:

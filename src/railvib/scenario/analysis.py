@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from railvib.errors import InputError
+from railvib.scenario.defects import Rails, rails_field
 from railvib.scenario.fields import Section, quantity
 
 KMH = 3.6
@@ -41,6 +42,8 @@ class AnalysisSection(Section):
         default_factory=lambda: ["dynamic"], min_length=1,
         description="dynamic: wheel/rail forces over the defect; quasi_static: the moving axle "
                     "loads (needs source_model = 'moving')")
+
+    rails: Rails = rails_field("both")
 
     @model_validator(mode="after")
     def _consistent(self) -> AnalysisSection:

@@ -5,6 +5,11 @@ the trajectory of the wheel centre over the rail profile; wheel defects repeat w
 circumference. The geometry models themselves live in :mod:`railvib.contact`, and so do the
 units, descriptions and limits of their fields and the rules between them: each section below
 takes its fields from the kernel class of the same name and builds that class once to check it.
+
+Every defect also says which rails it is on (``rails``, :data:`railvib.conventions.RAILS`):
+``"both"`` (the same profile on each rail) or ``"one"`` (the rail at x = +gauge/2); absent, the
+scenario's ``analysis.rails`` applies. This is where the load goes, not part of the geometry:
+the kernel object does not carry it (:func:`defect_rails` resolves it).
 """
 
 from __future__ import annotations
@@ -16,11 +21,29 @@ from pydantic import Field, model_validator
 from railvib.contact import defects as rail
 from railvib.contact import from_scenario, profiles
 from railvib.contact.wheel_flat import WheelFlat as WheelFlatModel
+from railvib.conventions import RAILS
 from railvib.errors import InputError
 from railvib.scenario.fields import Section, declared
 
+Rails = Literal[tuple(RAILS)]
+"""The values of a ``rails`` field: ``"both"`` or ``"one"``."""
 
-class _Defect(Section):
+
+def rails_field(default):
+    """The pydantic ``Field`` of a ``rails`` choice (:data:`railvib.conventions.RAILS`)."""
+    words = "; ".join(f"{name}: {meaning}" for name, meaning in RAILS.items())
+    if default is None:
+        return Field(None, description=f"which rails the defect is on ({words}); absent: "
+                                       "analysis.rails")
+    return Field(default, description=f"which rails the defects are on unless a defect says "
+                                      f"({words})")
+
+
+class _OnRails(Section):
+    rails: Rails | None = rails_field(None)
+
+
+class _Defect(_OnRails):
     @model_validator(mode="after")
     def _kernel_checks(self):
         """The rules between fields (exactly one of a flat's length and depth, ...) live in the
@@ -98,7 +121,7 @@ class WheelFlat(_Defect):
     first_impact: float = declared(WheelFlatModel, "first_impact")
 
 
-class MeasuredProfile(Section):
+class MeasuredProfile(_OnRails):
     """A rail profile measured along the rail: a CSV file with columns y [m] and z [m]."""
 
     position: float = declared(profiles.MeasuredProfile, "position")
@@ -134,3 +157,9 @@ def defect_location(defect) -> float | None:
     if isinstance(defect, WheelFlat):
         return defect.first_impact
     return getattr(defect, "position", None)
+
+
+def defect_rails(defect, default: str = "both") -> str:
+    """Which rails `defect` (a scenario defect section) is on: its own ``rails``, else
+    `default` (the scenario's ``analysis.rails``)."""
+    return defect.rails if defect.rails is not None else default

@@ -155,6 +155,9 @@ def _merge_results(forces, mobilities, velocity, indicators, scenario, models,
             "loss_wheel", "loss_start", "loss_end"]
     force_part = forces[[n for n in keep if n in forces]].rename({"time": "force_time"})
     mobility_parts = _mobility_variables(mobilities, velocity["receiver"].values)
+    if len(mobility_parts) > 1:        # the load cases share their coordinates
+        mobility_parts = [xr.merge(mobility_parts, compat="override", join="exact",
+                                   combine_attrs="drop_conflicts")]
     dataset = xr.merge([force_part, *mobility_parts, velocity.to_dataset(),
                         *(e.to_dataset() for e in extra), indicators],
                        combine_attrs="drop_conflicts")

@@ -58,7 +58,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-__all__ = ["LOADS", "force_loads", "force_parts", "rail_forces", "rail_foundations",
+__all__ = ["LOADS", "force_loads", "force_parts", "passage", "rail_forces", "rail_foundations",
            "rails_case", "receiver_sides", "wavenumber_loads"]
 
 LOADS = {"both": "both_rails", "one": "one_rail"}
@@ -140,7 +140,7 @@ def rail_forces(scenario, models, foundations: dict | None = None) -> xr.Dataset
     if case == "one":
         forces = compute_forces(scenario, models, foundations["one_rail"])
         return forces.assign_attrs(rails=case, foundation_load=FOUNDATION_FIT_LOAD)
-    start, end = _passage(scenario, models)
+    start, end = passage(scenario, models)
     rails = defect_rails(models)
     both = [d for d, r in zip(models.defects, rails, strict=True) if r == "both"]
     rail_a = _simulate(scenario, models, models.defects, foundations["one_rail"], start, end)
@@ -155,7 +155,7 @@ def rail_forces(scenario, models, foundations: dict | None = None) -> xr.Dataset
         rails=case, foundation_load=FOUNDATION_FIT_LOAD)
 
 
-def _passage(scenario, models) -> tuple[float, float]:
+def passage(scenario, models) -> tuple[float, float]:
     """track_start, track_end [m]: the scenario's, or those the simulation would choose for
     every defect, so that both rails' simulations share one time grid."""
     from railvib.dynamics.simulate import RUN_IN

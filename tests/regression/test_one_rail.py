@@ -1,0 +1,247 @@
+"""End to end: defects on one rail (``rails = "one"``, the rail at x = +gauge/2) and mixed ones.
+
+The default case's T2000 over its 2 mm step at 30 km/h, observed at mirror receivers x = ±4.725 m
+and ±16.725 m (2 and 14 m beyond the outer rails): the step on one rail from Python
+(:func:`railvib.run_scenario`), the same step on both rails for comparison, and a mixed case
+(the step on both rails, a dipped weld on one) from the command line. The 2.5D model's
+superposition of the load cases is proven in tests/track_soil; here the pipeline's wiring of
+them: which force drives which mobility.
+
+Marked slow: three vehicle/track simulations and the mobilities of both load cases at four
+receivers, about a minute from an empty cache on 2 cores.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import numpy as np
+import pytest
+import tomli_w
+import xarray as xr
+from scipy.signal import resample_poly
+from typer.testing import CliRunner
+
+import railvib
+from _shared import DEFAULT_DATA
+from railvib import pipeline
+from railvib.cli import app
+from railvib.io import read_results, read_summary_csv
+from railvib.pipeline.rails import passage
+from railvib.propagation import receiver_velocity_fixed
+from railvib.scenario import load_scenario, scenario_from_dict
+
+RECEIVERS = [{"name": "4 m +", "x": 4.725}, {"name": "4 m -", "x": -4.725},
+             {"name": "16 m +", "x": 16.725}, {"name": "16 m -", "x": -16.725}]
+"""Mirror pairs: the defect rail's side (x > 0) first."""
+
+MIRROR = np.array([-1.0, 1.0, 1.0])[:, None]
+"""Mirror image x -> -x of the velocity components (x, y, z): the transverse one changes sign."""
+
+
+def scenario_data(rails: str, defects=None) -> dict:
+    data = copy.deepcopy(DEFAULT_DATA)
+    data["title"] = f"T2000 over a 2 mm step, rails = {rails}"
+    data["receivers"] = copy.deepcopy(RECEIVERS)
+    data["defect"] = defects if defects is not None else {**data["defect"], "rails": rails}
+    return data
+
+
+MIXED_DEFECTS = [{"type": "step_up", "position": 0.0, "height": 0.002},
+                 {"type": "dipped_weld", "position": 3.0, "depth": 0.001, "length": 0.3,
+                  "rails": "one"}]
+"""The step on both rails (the scenario's default), a dipped weld 3 m after it on one rail."""
+
+
+@pytest.fixture(scope="module")
+def one_rail_run(tmp_path_factory):
+    """The step on one rail, from Python: a scenario file loaded and run as the README shows."""
+    folder = tmp_path_factory.mktemp("one-rail")
+    path = folder / "one_rail.toml"
+    path.write_text(tomli_w.dumps(scenario_data("one")))
+    scenario = load_scenario(path)
+    return scenario, railvib.run_scenario(scenario, folder / "out"), folder / "out"
+
+
+@pytest.fixture(scope="module")
+def both_rails_run(tmp_path_factory):
+    scenario = scenario_from_dict(scenario_data("both"))
+    return scenario, railvib.run_scenario(scenario, tmp_path_factory.mktemp("both-rails"))
+
+
+@pytest.fixture(scope="module")
+def mixed_run(tmp_path_factory):
+    """The mixed case from the command line: `railvib run SCENARIO -o DIR`."""
+    folder = tmp_path_factory.mktemp("mixed")
+    path = folder / "mixed.toml"
+    path.write_text(tomli_w.dumps(scenario_data("mixed", MIXED_DEFECTS)))
+    result = CliRunner().invoke(app, ["run", str(path), "-o", str(folder / "out")])
+    assert result.exit_code == 0, result.stderr
+    return load_scenario(path), read_results(folder / "out" / "results.nc"), folder / "out", \
+        result.stdout
+
+
+def output_forces(scenario, results, name="dynamic_force"):
+    """A force variable of the results at the output rate, as the combination resamples it."""
+    up, down = pipeline.output_sampling(scenario, float(results.attrs["simulation_time_step"]))
+    values = results[name].values
+    return (resample_poly(values, up, down, axis=-1) if (up, down) != (1, 1) else values,
+            float(results.attrs["simulation_time_step"]) * down / up)
+
+
+LOADS = ("both_rails", "one_rail")
+
+
+def with_zero_frequency(table):
+    """`table` with 0 Hz in front, where a velocity mobility is zero (iω H), as the FFT grid
+    starts (the 2.5D model takes frequencies above 0 only)."""
+    zero = table.isel(frequency=[0]).assign_coords(frequency=[0.0])
+    zero["mobility"][:] = 0.0
+    return xr.concat([zero, table], dim="frequency", combine_attrs="override")
+
+
+def mobility(scenario, load):
+    """The transfer mobilities of `load` at the scenario's receivers (from the cache the run
+    filled: the same numbers the run used)."""
+    models = pipeline.build_models(scenario)
+    table = pipeline.compute_mobilities(scenario, models, load=load)
+    return table["mobility"].values, table["frequency"].values
+
+
+@pytest.mark.slow
+def test_one_rail_defect_forces_drive_the_one_rail_mobility(one_rail_run):
+    """The run's velocity is the wheel forces through the mobility of a unit force on rail A,
+    to round-off (the same operations on the same arrays: 1e-12 of the largest velocity), and
+    not through the symmetric one, which the step on both rails would use."""
+    scenario, results, _ = one_rail_run
+    force, step = output_forces(scenario, results)
+    one_rail, frequency = mobility(scenario, "one_rail")
+    expected = receiver_velocity_fixed(force, step, one_rail, frequency)
+    actual = results["velocity"].values
+    np.testing.assert_allclose(actual, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+    symmetric, _ = mobility(scenario, "both_rails")
+    wrong = receiver_velocity_fixed(force, step, symmetric, frequency)
+    assert np.abs(actual - wrong).max() > 0.3 * np.abs(wrong).max()
+
+
+@pytest.mark.slow
+def test_one_rail_velocity_is_half_the_symmetric_plus_half_the_antisymmetric(one_rail_run):
+    """The combination step's wiring: v = (F M_s + F M_a) / 2 with M_a = 2 M_1 - M_s, the
+    antisymmetric load's mobility (the 2.5D model's one-rail case is half the symmetric plus
+    half the antisymmetric load). The mobilities are computed on the FFT grid of the record, so
+    no interpolation (polar, not linear in the mobility) enters: the equality is round-off,
+    1e-12 of the largest velocity."""
+    from railvib.propagation import mobility_frequency_grid
+
+    scenario, results, _ = one_rail_run
+    models = pipeline.build_models(scenario)
+    forces = pipeline.rail_forces(scenario, models)
+    force, step = output_forces(scenario, results)
+    grid = mobility_frequency_grid(force.shape[-1], step,
+                                   max_frequency=scenario.analysis.frequency_max)
+    points = pipeline.receiver_points(scenario, models)
+    tables = {load: with_zero_frequency(pipeline.mobilities.transfer_mobilities(
+        models.track, models.soil, grid[1:], points, load=load)) for load in LOADS}
+    actual = pipeline.combine(scenario, models, forces, {"one_rail": tables["one_rail"]})
+    symmetric = tables["both_rails"]["mobility"].values
+    antisymmetric = 2.0 * tables["one_rail"]["mobility"].values - symmetric
+    expected = 0.5 * (receiver_velocity_fixed(force, step, symmetric, grid)
+                      + receiver_velocity_fixed(force, step, antisymmetric, grid))
+    np.testing.assert_allclose(actual["velocity"].values, expected, rtol=0,
+                               atol=1e-12 * np.abs(expected).max())
+
+
+@pytest.mark.slow
+def test_mirror_receivers_of_a_one_rail_defect_add_up_to_the_both_rails_response(
+        one_rail_run, both_rails_run):
+    """A unit force on each rail is the one on rail A plus its mirror image: with the same
+    wheel forces, v_1(x) + mirror(v_1(-x)) = v_s(x). The one-rail simulation runs the same
+    half-vehicle over the same step as the both-rails one (the foundation is still the
+    symmetric fit), so its forces are those of the both-rails run exactly, and the velocities
+    agree to the 2.5D model's superposition: three adaptive k_y integrals, each to 1e-3 of
+    its mobility, so 3e-3 of the largest velocity."""
+    _, one, _ = one_rail_run
+    _, both = both_rails_run
+    np.testing.assert_array_equal(one["dynamic_force"].values, both["dynamic_force"].values)
+    v_one, v_both = one["velocity"].values, both["velocity"].values
+    for plus, minus in ((0, 1), (2, 3)):
+        rebuilt = v_one[plus] + MIRROR * v_one[minus]
+        np.testing.assert_allclose(rebuilt, v_both[plus], rtol=0,
+                                   atol=3e-3 * np.abs(v_both[plus]).max())
+
+
+@pytest.mark.slow
+def test_mirror_receivers_differ_the_defect_rail_side_higher(one_rail_run, both_rails_run):
+    """By symmetry a defect on both rails gives the same vertical motion at x and -x. On one
+    rail the defect rail's side moves more: the antisymmetric (rocking) part adds on the loaded
+    side and subtracts on the other. Near the track it matters at every frequency (at 4 m the
+    2.5D mobilities differ by 2 to 14 dB from 5 to 100 Hz); farther away it fades at low
+    frequency and grows where the sleeper's rocking matters: at 16 m the band levels of the two
+    sides are within 1.5 dB of each other below 25 Hz (one band, 20 Hz, 0.3 dB lower on the
+    defect side: the two parts interfere) and the defect side is 1.5 to 10 dB higher above."""
+    _, one, _ = one_rail_run
+    _, both = both_rails_run
+    z = {"component": "z"}
+    ppv_both = both["ppv"].sel(z).values
+    # symmetric: equal to round-off (the mirror receivers are integrated on the same k_y nodes)
+    np.testing.assert_allclose(ppv_both[1], ppv_both[0], rtol=1e-9)
+    np.testing.assert_allclose(ppv_both[3], ppv_both[2], rtol=1e-9)
+    ppv = one["ppv"].sel(z).values
+    assert ppv[0] > 1.5 * ppv[1] and ppv[2] > 1.2 * ppv[3], ppv
+    band = one["band_level"].sel(z)
+    centre = band["band"].values
+    near = band.values[0] - band.values[1]
+    far = band.values[2] - band.values[3]
+    assert np.all(near > 1.5), near
+    assert np.all(np.abs(far[centre < 25.0]) < 1.5), far
+    assert np.all(far[centre >= 25.0] > 1.5), far
+
+
+@pytest.mark.slow
+def test_one_rail_results_and_report_label_the_sides(one_rail_run):
+    scenario, results, output = one_rail_run
+    assert results.attrs["rails"] == "one"
+    assert list(results["receiver_side"].values) == ["defect rail", "other rail"] * 2
+    assert "mobility_one_rail" in results and "mobility" not in results   # only what is needed
+    rows = read_summary_csv(output / "summary.csv")
+    assert {(row["receiver"], row["side"]) for row in rows} == {
+        ("4 m +", "defect rail"), ("4 m -", "other rail"), ("16 m +", "defect rail"),
+        ("16 m -", "other rail")}
+    page = (output / "report.html").read_text()
+    assert "receivers at x &gt; 0 are on the defect rail&#x27;s side" in page
+    assert (output / "figures" / "mobility_one_rail.png").stat().st_size > 5000
+    written = read_results(output / "results.nc")
+    assert list(written["receiver_side"].values) == list(results["receiver_side"].values)
+    assert set(json.loads(written.attrs["cache_keys"])) == {"mobility_one_rail"}
+
+
+@pytest.mark.slow
+def test_mixed_defects_split_each_wheel_force_between_the_load_cases(mixed_run):
+    """Rail A (x > 0) carries both defects, rail B only the step: v = F_B M_s + (F_A - F_B) M_1
+    (railvib.pipeline.rails), to round-off. Rail B's forces are those of a simulation of the
+    step alone over the same passage, bit for bit (the same model, the same time grid)."""
+    scenario, results, _, stdout = mixed_run
+    assert results.attrs["rails"] == "mixed"
+    force_a, step = output_forces(scenario, results)
+    force_b, _ = output_forces(scenario, results, "dynamic_force_other_rail")
+    symmetric, frequency = mobility(scenario, "both_rails")
+    one_rail, _ = mobility(scenario, "one_rail")
+    expected = (receiver_velocity_fixed(force_b, step, symmetric, frequency)
+                + receiver_velocity_fixed(force_a - force_b, step, one_rail, frequency))
+    np.testing.assert_allclose(results["velocity"].values, expected, rtol=0,
+                               atol=1e-12 * np.abs(expected).max())
+
+    models = pipeline.build_models(scenario)
+    start, end = passage(scenario, models)
+    step_alone = railvib.simulate(models.vehicle, models.track, models.defects[:1],
+                                  scenario.analysis.speed,
+                                  foundation=pipeline.track_foundation(models),
+                                  time_step=float(results.attrs["simulation_time_step"]),
+                                  track_start=start, track_end=end)
+    np.testing.assert_array_equal(results["dynamic_force_other_rail"].values,
+                                  step_alone["dynamic_force"].values)
+    # the weld adds to rail A only: the forces differ after the wheels reach it
+    assert np.abs(results["dynamic_force"].values
+                  - results["dynamic_force_other_rail"].values).max() > 1e3
+    assert "side" in stdout and "defect rail" in stdout

@@ -200,7 +200,7 @@ def test_mirror_receivers_differ_the_defect_rail_side_higher(one_rail_run, both_
 
 @pytest.mark.slow
 def test_one_rail_results_and_report_label_the_sides(one_rail_run):
-    scenario, results, output = one_rail_run
+    _, results, output = one_rail_run
     assert results.attrs["rails"] == "one"
     assert list(results["receiver_side"].values) == ["defect rail", "other rail"] * 2
     assert "mobility_one_rail" in results and "mobility" not in results   # only what is needed

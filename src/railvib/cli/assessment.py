@@ -85,7 +85,8 @@ def summary_table(results) -> Table:
     z = {"component": "z"}
     sides = results["receiver_side"].values if "receiver_side" in results.coords else None
     table = Table("receiver", *(["side"] if sides is not None else []), "PPV z [mm/s]",
-                  "PPV vector [mm/s]", "MTVV z [mm/s]", "MTVV Wm z [mm/s2]", "VdB z", "KB_Fmax z [mm/s]", "DIN 4150-3 PPV/limit",
+                  "PPV vector [mm/s]", "MTVV z [mm/s]", "MTVV Wm z [mm/s2]", "VdB z",
+                  "KB_Fmax z [mm/s]", "DIN 4150-3 PPV/limit",
                   title="ground vibration (dynamic contribution)", title_justify="left")
     for i, receiver in enumerate(results["receiver"].values):
         table.add_row(str(receiver), *([str(sides[i])] if sides is not None else []),

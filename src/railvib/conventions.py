@@ -53,8 +53,7 @@ DEPTH = Quantity(unit="m", ge=0, description="depth below the ground surface")
 COMPONENTS = ("x", "y", "z")
 """Component names, in this order, for every 3-component quantity."""
 
-RAILS = {"both": "on both rails (the same profile on each: the symmetric load)",
-         "one": "on one rail, the one at x = +gauge/2 (receivers with x > 0 are on its side)"}
+RAILS = {"both": "the same profile on each rail", "one": "on the rail at x = +gauge/2 only"}
 """Which rails a defect is on, by the scenario's word (``rails = "both"`` or ``"one"``)."""
 
 GRAVITY = 9.81

@@ -245,3 +245,55 @@ def test_mixed_defects_split_each_wheel_force_between_the_load_cases(mixed_run):
     assert np.abs(results["dynamic_force"].values
                   - results["dynamic_force_other_rail"].values).max() > 1e3
     assert "side" in stdout and "defect rail" in stdout
+
+
+MOVING = {"source_model": "moving", "contributions": ["dynamic", "quasi_static"]}
+"""The moving source with the axle loads."""
+
+
+@pytest.fixture(scope="module")
+def moving_runs(tmp_path_factory):
+    """The step on one rail and on both, moving source, at the mirror pair x = ±4.725 m."""
+    runs = {}
+    for rails in ("one", "both"):
+        data = scenario_data(rails)
+        data["receivers"] = data["receivers"][:2]
+        data["analysis"].update(MOVING)
+        scenario = scenario_from_dict(data)
+        runs[rails] = scenario, railvib.run_scenario(scenario, tmp_path_factory.mktemp(rails))
+    return runs
+
+
+@pytest.mark.slow
+def test_moving_source_axle_loads_stay_on_both_rails_and_the_dynamic_part_on_one(moving_runs):
+    """The quasi-static part of a one-rail defect's run is the both-rails run's, bit for bit
+    (the same static loads over the same symmetric mobility), and mirror-symmetric; the
+    dynamic part is the forces moving over the one-rail (k_y, f) mobility (round-off, 1e-12 of
+    the largest velocity), whose mirror pair adds up to the both-rails dynamic part, to
+    round-off too (the wavenumber grid is fixed, not adaptive: measured 4e-16)."""
+    from railvib.propagation import full_wavenumber_grid, receiver_velocity_moving
+
+    scenario, one = moving_runs["one"]
+    _, both = moving_runs["both"]
+    np.testing.assert_array_equal(one["velocity_quasi_static"].values,
+                                  both["velocity_quasi_static"].values)
+    quasi_static = one["velocity_quasi_static"].sel(component="z").values
+    np.testing.assert_allclose(quasi_static[1], quasi_static[0], rtol=0,
+                               atol=1e-9 * np.abs(quasi_static).max())
+
+    models = pipeline.build_models(scenario)
+    table = pipeline.compute_wavenumber_mobilities(scenario, models, load="one_rail")
+    assert table.attrs["load"] == "one_rail"
+    full, wavenumber = full_wavenumber_grid(table["mobility_wavenumber"].values,
+                                            table["wavenumber"].values)
+    force, step = output_forces(scenario, one)
+    expected = receiver_velocity_moving(
+        force, step, full, wavenumber, table["frequency"].values, speed=scenario.analysis.speed,
+        wheel_position=one["wheel_start"].values, receiver_position=[0.0, 0.0],
+        period_length=float(table.attrs["moving_period_length"])).dynamic
+    dynamic = one["velocity_dynamic"].values
+    np.testing.assert_allclose(dynamic, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+
+    rebuilt = dynamic[0] + MIRROR * dynamic[1]
+    target = both["velocity_dynamic"].values[0]
+    np.testing.assert_allclose(rebuilt, target, rtol=0, atol=1e-12 * np.abs(target).max())

@@ -58,7 +58,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-__all__ = ["LOADS", "force_loads", "force_parts", "passage", "rail_forces", "rail_foundations",
+__all__ = ["LOADS", "force_loads", "force_parts", "loads_of", "passage", "rail_forces", "rail_foundations",
            "rails_case", "receiver_sides", "wavenumber_loads"]
 
 LOADS = {"both": "both_rails", "one": "one_rail"}
@@ -87,8 +87,14 @@ def rails_case(models) -> str:
 def force_loads(models) -> tuple[str, ...]:
     """The load cases whose force part is not zero (module docstring), in the order
     ``both_rails``, ``one_rail``: the fixed-source mobilities a run needs."""
-    case = rails_case(models)
-    return {"both": ("both_rails",), "one": ("one_rail",)}.get(case, ("both_rails", "one_rail"))
+    return loads_of(defect_rails(models))
+
+
+def loads_of(rails) -> tuple[str, ...]:
+    """The load cases of defects on `rails` (their ``"both"`` or ``"one"``): each word's
+    (:data:`LOADS`), in the order ``both_rails``, ``one_rail``; ``both_rails`` for none."""
+    loads = {LOADS[word] for word in rails} or {"both_rails"}
+    return tuple(load for load in ("both_rails", "one_rail") if load in loads)
 
 
 def wavenumber_loads(scenario, models) -> tuple[str, ...]:

@@ -43,7 +43,7 @@ class AnalysisSection(Section):
         description="dynamic: wheel/rail forces over the defect; quasi_static: the moving axle "
                     "loads (needs source_model = 'moving')")
 
-    rails: Rails = rails_field("both")
+    rails: Rails | None = rails_field("both")
 
     @model_validator(mode="after")
     def _consistent(self) -> AnalysisSection:

@@ -29,18 +29,18 @@ Rails = Literal[tuple(RAILS)]
 """The values of a ``rails`` field: ``"both"`` or ``"one"``."""
 
 
-def rails_field(default):
-    """The pydantic ``Field`` of a ``rails`` choice (:data:`railvib.conventions.RAILS`)."""
-    words = "; ".join(f"{name}: {meaning}" for name, meaning in RAILS.items())
-    if default is None:
-        return Field(None, description=f"which rails the defect is on ({words}); absent: "
-                                       "analysis.rails")
-    return Field(default, description=f"which rails the defects are on unless a defect says "
-                                      f"({words})")
+def rails_field(where: str):
+    """The pydantic ``Field`` of a ``rails`` choice (:data:`railvib.conventions.RAILS`),
+    absent by default: for a defect, `where` it is taken from then (``"analysis.rails"``),
+    for the scenario ``"both"``."""
+    words = " or ".join(f'"{name}" ({meaning})' for name, meaning in RAILS.items())
+    side = "receivers with x > 0 are on the side of a one-rail defect"
+    return Field(None, description=f"which rails the defect{'s are' if where == 'both' else ' is'}"
+                                   f" on: {words}; {side}; absent: {where}")
 
 
 class _OnRails(Section):
-    rails: Rails | None = rails_field(None)
+    rails: Rails | None = rails_field("analysis.rails")
 
 
 class _Defect(_OnRails):
@@ -159,7 +159,9 @@ def defect_location(defect) -> float | None:
     return getattr(defect, "position", None)
 
 
-def defect_rails(defect, default: str = "both") -> str:
+def defect_rails(defect, default: str | None = None) -> str:
     """Which rails `defect` (a scenario defect section) is on: its own ``rails``, else
-    `default` (the scenario's ``analysis.rails``)."""
-    return defect.rails if defect.rails is not None else default
+    `default` (the scenario's ``analysis.rails``), else ``"both"``."""
+    if defect.rails is not None:
+        return defect.rails
+    return default if default is not None else "both"

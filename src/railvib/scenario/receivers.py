@@ -13,7 +13,8 @@ class ReceiverSection(Section):
 
     name: str | None = Field(None, min_length=1, max_length=40,
                              description="label in tables and figures (default: its distance)")
-    x: float = quantity(unit="m", description="transverse distance from the track centre line")
+    x: float = quantity(unit="m", description="transverse distance from the track centre line "
+                                              "(x > 0: the side of the rail of a one-rail defect)")
     y: float = quantity(0.0, unit="m", description="position along the track (defect frame)")
     z: float = declared(DEPTH, default=0.0)
 

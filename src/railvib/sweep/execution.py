@@ -62,8 +62,10 @@ def case_directory(output: str | Path, case_id: str) -> Path:
 
 def site_key(case: Case) -> str:
     """A key of everything the transfer mobilities of `case` depend on: track, soil, receivers
-    relative to the first located defect and the highest frequency (which sets the grid)."""
-    from railvib.scenario.defects import defect_location
+    relative to the first located defect, the highest frequency (which sets the grid) and the
+    load cases of its defects' rails, where one is on one rail."""
+    from railvib.pipeline.rails import loads_of
+    from railvib.scenario.defects import defect_location, defect_rails
 
     scenario = case.scenario
     located = [y for y in map(defect_location, scenario.defect) if y is not None]
@@ -75,6 +77,9 @@ def site_key(case: Case) -> str:
               "source_model": scenario.analysis.source_model}
     if scenario.analysis.source_model == "moving":
         inputs["moving_period_length"] = scenario.analysis.moving_period_length
+    loads = loads_of(defect_rails(d, scenario.analysis.rails) for d in scenario.defect)
+    if loads != ("both_rails",):    # every defect on both rails: the key as before load cases
+        inputs["loads"] = list(loads)
     text = json.dumps(inputs, sort_keys=True)
     return "site-" + hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -87,20 +92,20 @@ def compute_site(data: dict, cache_directory: str, base_directory: str | None) -
     try:
         from railvib.pipeline import (
             build_models,
-            compute_mobilities,
-            compute_wavenumber_mobilities,
-            track_foundation,
+            rail_foundations,
+            run_mobilities,
+            run_wavenumber_mobilities,
         )
         from railvib.scenario import scenario_from_dict
 
         scenario = scenario_from_dict(data)
         models = build_models(scenario, base_directory=base_directory)
         before = set(Path(cache_directory).glob("*.nc"))
-        mobilities = compute_mobilities(scenario, models)
-        compute_wavenumber_mobilities(scenario, models)  # the moving source's, else nothing
+        mobilities = run_mobilities(scenario, models)    # each load case the defects need
+        run_wavenumber_mobilities(scenario, models)      # the moving source's, else nothing
         if scenario.track.type == "ballasted":
-            track_foundation(models)                     # given, or fitted and cached
-        key = str(mobilities.attrs["cache_key"])
+            rail_foundations(models)                     # given, or fitted and cached
+        key = str(next(iter(mobilities.values())).attrs["cache_key"])
         entry = Path(cache_directory) / f"{key}.nc"
         stat = entry.stat()
         return {"status": "done", "mobility_key": key, "computed": entry not in before,

@@ -75,6 +75,10 @@ CASES = {
         "defect.position = 0 [m]: must be inside the simulated track, analysis.track_start = 10 m"),
     "unknown defect type": (_set("defect.type", "pothole"),
                             "defect.type = 'pothole': must be one of: 'step_up', 'step_down'"),
+    "defect on an unknown rail": (_set("defect.rails", "left"),
+                                  "defect.rails = 'left': must be one of: 'both' or 'one'"),
+    "unknown default rail": (_set("analysis.rails", "left"),
+                             "analysis.rails = 'left': must be one of: 'both' or 'one'"),
     "negative step height": (_set("defect.height", -0.002), "defect.height = -0.002 [m]: must be > 0"),
     "time step too large for the frequency range": (
         _set("analysis.time_step", 5e-3), "analysis.time_step = 0.005 [s]: must be <= 0.001"),

@@ -75,6 +75,20 @@ def test_physics_of_the_default_case(default_run):
 
 
 @pytest.mark.slow
+def test_the_default_case_gains_nothing_from_the_rails_of_defects(default_run):
+    """Every defect on both rails: no receiver side, no one-rail mobility, no column added, the
+    stored scenario as it was (railvib.pipeline.rails)."""
+    output, stdout = default_run
+    results = read_results(output / "results.nc")
+    assert "receiver_side" not in results.coords and "rails" not in results.attrs
+    assert not any(name.endswith(("_one_rail", "_other_rail")) for name in results.data_vars)
+    assert set(json.loads(results.attrs["cache_keys"])) == {"mobility"}
+    assert "side" not in read_summary_csv(output / "summary.csv")[0]
+    assert "rails" not in json.loads(results.attrs["scenario"])["analysis"]
+    assert "side" not in stdout and "defect rail" not in (output / "report.html").read_text()
+
+
+@pytest.mark.slow
 def test_regression_numbers(default_run):
     """Guards the default case against accidental change. The reference was written by
     `python tests/regression/make_default_case.py`; a deliberate model change rewrites it (and

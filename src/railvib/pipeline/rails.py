@@ -67,6 +67,12 @@ LOADS = {"both": "both_rails", "one": "one_rail"}
 SIDES = {1: "defect rail", -1: "other rail", 0: "centre line"}
 """The side of the track of a receiver at x > 0, x < 0 and x = 0 (defects on one rail)."""
 
+FOUNDATION_FIT_LOAD = "both_rails"
+"""The load case the foundation of rail A's track is fitted under when a defect is on one rail:
+today the symmetric one, as for every track (:func:`rail_foundations`: the one-rail fit of
+:func:`railvib.pipeline.site_foundation` is not there yet); the forces carry it as the attribute
+``foundation_load`` and the run warns while it is not ``one_rail``."""
+
 OTHER_RAIL_FORCE = "dynamic_force_other_rail"
 """The forces variable of rail B's simulation (mixed defects only)."""
 
@@ -125,11 +131,6 @@ def rail_foundations(models) -> dict:
         # set FOUNDATION_FIT_LOAD to "one_rail" and the run stops warning about it.
         out[load] = site_foundation(models.track, models.soil)
     return out
-
-
-FOUNDATION_FIT_LOAD = "both_rails"
-"""The load case :func:`rail_foundations` fits every foundation under today (the one-rail fit
-of :func:`railvib.pipeline.site_foundation` is not there yet)."""
 
 
 def rail_forces(scenario, models, foundations: dict | None = None) -> xr.Dataset:

@@ -6,12 +6,12 @@ from __future__ import annotations
 
 import copy
 import re
+import tomllib
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
-import tomllib
 import xarray as xr
 
 from _shared import DEFAULT_DATA

@@ -245,6 +245,11 @@ def test_mixed_defects_split_each_wheel_force_between_the_load_cases(mixed_run):
     assert np.abs(results["dynamic_force"].values
                   - results["dynamic_force_other_rail"].values).max() > 1e3
     assert "side" in stdout and "defect rail" in stdout
+    # the step throws the wheels off both rails: each rail's losses are reported
+    warnings = json.loads(results.attrs["warnings"])
+    assert any(w.startswith("on the other rail (x = -gauge/2), wheel 1 lost contact")
+               for w in warnings)
+    assert any(w.startswith("wheel 1 lost contact") for w in warnings)
 
 
 MOVING = {"source_model": "moving", "contributions": ["dynamic", "quasi_static"]}

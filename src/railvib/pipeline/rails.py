@@ -55,6 +55,8 @@ M_a    -                  antisymmetric: +1 N on rail A, -1 N on rail B      m/(
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import xarray as xr
 
@@ -158,8 +160,11 @@ def rail_forces(scenario, models, foundations: dict | None = None) -> xr.Dataset
     other = rail_b["dynamic_force"].assign_attrs(
         long_name="dynamic wheel/rail force on the other rail (x = -gauge/2: the defects on "
                   "both rails only)")
+    from railvib.pipeline.warnings import contact_loss_warnings
+
+    losses = [f"on the other rail (x = -gauge/2), {w}" for w in contact_loss_warnings(rail_b)]
     return rail_a.assign({OTHER_RAIL_FORCE: other}).assign_attrs(
-        rails=case, foundation_load=FOUNDATION_FIT_LOAD)
+        rails=case, foundation_load=FOUNDATION_FIT_LOAD, other_rail_warnings=json.dumps(losses))
 
 
 def passage(scenario, models) -> tuple[float, float]:

@@ -3,8 +3,8 @@
 Each warning is one sentence, stored in the results (attribute ``warnings``, a JSON list), shown
 at the top of ``report.html`` and printed by ``railvib run``:
 
-* loss of contact between a wheel and the rail (from the vehicle/track simulation): the force
-  after it is an impact, and a larger defect or speed makes it worse;
+* loss of contact between a wheel and the rail (from the vehicle/track simulation, of each
+  simulated rail): the force after it is an impact, and a larger defect or speed makes it worse;
 * a lumped foundation that follows the 2.5D track receptance with an error above
   :data:`FOUNDATION_ERROR_LIMIT` (the forces then rest on a poorer track model);
 * a k_y integral of the transfer mobilities whose error estimate exceeds the asked tolerance;
@@ -16,6 +16,8 @@ at the top of ``report.html`` and printed by ``railvib run``:
 """
 
 from __future__ import annotations
+
+import json
 
 import numpy as np
 
@@ -55,6 +57,7 @@ def run_warnings(scenario, models, forces, mobilities) -> list[str]:
     from railvib.soil.rayleigh import halfspace_rayleigh_velocity
 
     out = contact_loss_warnings(forces)
+    out.extend(json.loads(forces.attrs.get("other_rail_warnings", "[]")))
     error = float(forces.attrs.get("foundation_fitting_error", np.nan))
     if np.isfinite(error) and error > FOUNDATION_ERROR_LIMIT:
         out.append(f"the lumped foundation follows the 2.5D track receptance with an error of "

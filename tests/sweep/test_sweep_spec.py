@@ -95,3 +95,16 @@ def test_sweep_command_rejects_an_invalid_case_before_writing_anything(tmp_path)
         from railvib.sweep.execution import run_cases
 
         run_cases([], tmp_path / "out2", scheduler="tcp://127.0.0.1:1", workers=2)
+
+
+def test_sweep_over_the_rails_of_the_defect_gives_a_site_per_load_case():
+    """The mobilities depend on the load case: a case with the defect on one rail is another
+    site than the same case on both rails, whose key is that of a case that does not say (the
+    key of every site of an existing sweep is unchanged)."""
+    from railvib.sweep.execution import site_key
+
+    plain, both, one = expand(make_spec(None, {"defect.rails": [None, "both", "one"]}))
+    (scenario_wide,) = expand(make_spec(None, {"analysis.rails": ["one"]}))
+    assert [c.scenario.defect[0].rails for c in (plain, both, one)] == [None, "both", "one"]
+    assert site_key(plain) == site_key(both) != site_key(one)
+    assert site_key(scenario_wide) == site_key(one)

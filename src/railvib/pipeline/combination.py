@@ -127,10 +127,13 @@ def combine(scenario: Scenario, models: Models, forces: xr.Dataset,
     return dataset
 
 
-MOBILITY_NAMES = {"both_rails": ("mobility", "track_receptance", "unit force on each rail"),
-                  "one_rail": ("mobility_one_rail", "track_receptance_one_rail",
-                               "unit force on the rail at x = +gauge/2")}
+MOBILITY_NAMES = {"both_rails": ("mobility", "track_receptance"),
+                  "one_rail": ("mobility_one_rail", "track_receptance_one_rail")}
 """The results' names of each load case's transfer mobility and track receptance."""
+
+ONE_RAIL_LABELS = {"mobility_one_rail": "transfer mobility, unit force on the rail at x > 0",
+                   "track_receptance_one_rail": "rail displacement per unit force on one rail alone"}
+"""Long names of the one-rail load case's variables (the figure titles)."""
 
 
 def _mobility_variables(mobilities: dict[str, xr.Dataset], receivers) -> list[xr.Dataset]:
@@ -138,13 +141,12 @@ def _mobility_variables(mobilities: dict[str, xr.Dataset], receivers) -> list[xr
     symmetric case's keep the names and labels they have always had."""
     out = []
     for load, table in mobilities.items():
-        mobility, receptance, words = MOBILITY_NAMES[load]
+        mobility, receptance = MOBILITY_NAMES[load]
         part = table[["mobility", "track_receptance"]].assign_coords(receiver=receivers)
         if load != "both_rails":
             part = part.rename({"mobility": mobility, "track_receptance": receptance})
             for name in (mobility, receptance):
-                part[name].attrs["long_name"] = f"{part[name].attrs.get('long_name', name)} " \
-                                                f"({words})"
+                part[name].attrs["long_name"] = ONE_RAIL_LABELS[name]
         out.append(part)
     return out
 

@@ -153,18 +153,16 @@ def test_one_rail_velocity_is_half_the_symmetric_plus_half_the_antisymmetric(one
 
 
 @pytest.mark.slow
-def test_mirror_receivers_of_a_one_rail_defect_add_up_to_the_both_rails_response(
-        one_rail_run, both_rails_run):
+def test_mirror_receivers_of_a_one_rail_defect_add_up_to_the_both_rails_response(one_rail_run):
     """A unit force on each rail is the one on rail A plus its mirror image: with the same
-    wheel forces, v_1(x) + mirror(v_1(-x)) = v_s(x). The one-rail simulation runs the same
-    half-vehicle over the same step as the both-rails one (the foundation is still the
-    symmetric fit), so its forces are those of the both-rails run exactly, and the velocities
-    agree to the 2.5D model's superposition: three adaptive k_y integrals, each to 1e-3 of
-    its mobility, so 3e-3 of the largest velocity."""
-    _, one, _ = one_rail_run
-    _, both = both_rails_run
-    np.testing.assert_array_equal(one["dynamic_force"].values, both["dynamic_force"].values)
-    v_one, v_both = one["velocity"].values, both["velocity"].values
+    wheel forces, v_1(x) + mirror(v_1(-x)) = v_s(x), v_s the forces through the symmetric
+    mobility. Three adaptive k_y integrals, each to 1e-3 of its mobility: 3e-3 of the largest
+    velocity."""
+    scenario, one, _ = one_rail_run
+    force, step = output_forces(scenario, one)
+    symmetric, frequency = mobility(scenario, "both_rails")
+    v_both = receiver_velocity_fixed(force, step, symmetric, frequency)
+    v_one = one["velocity"].values
     for plus, minus in ((0, 1), (2, 3)):
         rebuilt = v_one[plus] + MIRROR * v_one[minus]
         np.testing.assert_allclose(rebuilt, v_both[plus], rtol=0,

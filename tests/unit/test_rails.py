@@ -132,3 +132,18 @@ def test_the_readme_one_rail_example_is_a_valid_scenario():
     parsed = scenario_from_dict(tomllib.loads(one_rail[0]))
     assert [defect_rails(d, parsed.analysis.rails) for d in parsed.defect] == ["one"]
     assert sorted(r.x for r in parsed.receivers) == [-4.725, 4.725]
+
+
+def test_railvib_validate_names_the_rail_of_a_one_rail_defect(tmp_path):
+    import tomli_w
+    from typer.testing import CliRunner
+
+    from railvib.cli import app
+
+    data = copy.deepcopy(DEFAULT_DATA)
+    data["defect"] = [STEP, {**WELD, "rails": "one"}]
+    path = tmp_path / "mixed.toml"
+    path.write_text(tomli_w.dumps(data))
+    result = CliRunner().invoke(app, ["validate", str(path)])
+    assert result.exit_code == 0, result.stderr
+    assert "step_up, dipped_weld (one rail, x = +gauge/2)" in result.stdout

@@ -27,7 +27,8 @@ def validate(scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML)
     table.add_row("track", f"{model.track.preset or model.track.type}")
     table.add_row("soil", f"{model.soil.preset or 'layers'}: {len(model.soil.layers)} layers "
                           f"(last = halfspace)")
-    table.add_row("defect", ", ".join(d.type for d in model.defect))
+    table.add_row("defect", ", ".join(_defect_words(d, model.analysis.rails)
+                                      for d in model.defect))
     table.add_row("receivers", ", ".join(r.label for r in model.receivers))
     table.add_row("speed", f"{model.analysis.speed:g} m/s = {model.analysis.speed_kmh:.1f} km/h")
     out.print(table)
@@ -106,3 +107,11 @@ def schema(
     else:
         write_text_atomic(output, text + "\n")
         out.print(f"wrote {output}")
+
+
+def _defect_words(defect, default_rails) -> str:
+    """A defect's type, and its rail where it is on one only."""
+    from railvib.scenario.defects import defect_rails
+
+    one = defect_rails(defect, default_rails) == "one"
+    return f"{defect.type} (one rail, x = +gauge/2)" if one else defect.type

@@ -90,9 +90,6 @@ def output_forces(scenario, results, name="dynamic_force"):
             float(results.attrs["simulation_time_step"]) * down / up)
 
 
-LOADS = ("both_rails", "one_rail")
-
-
 def with_zero_frequency(table):
     """`table` with 0 Hz in front, where a velocity mobility is zero (iω H), as the FFT grid
     starts (the 2.5D model takes frequencies above 0 only)."""
@@ -127,11 +124,12 @@ def test_one_rail_defect_forces_drive_the_one_rail_mobility(one_rail_run):
 
 @pytest.mark.slow
 def test_one_rail_velocity_is_half_the_symmetric_plus_half_the_antisymmetric(one_rail_run):
-    """The combination step's wiring: v = (F M_s + F M_a) / 2 with M_a = 2 M_1 - M_s, the
-    antisymmetric load's mobility (the 2.5D model's one-rail case is half the symmetric plus
-    half the antisymmetric load). The mobilities are computed on the FFT grid of the record, so
-    no interpolation (polar, not linear in the mobility) enters: the equality is round-off,
-    1e-12 of the largest velocity."""
+    """The combination step's wiring: v = (F M_s + F M_a) / 2. With M_a = 2 M_1 - M_s (the
+    2.5D model's one-rail case is half the symmetric plus half the antisymmetric load) the
+    equality is round-off, 1e-12 of the largest velocity: the mobilities are computed on the FFT
+    grid of the record, so no interpolation (polar, not linear in the mobility) enters. With
+    M_a from the model's own antisymmetric load case it holds to the k_y integrals: three
+    adaptive integrals, each to 1e-3 of its mobility, so 3e-3 of the largest velocity."""
     from railvib.propagation import mobility_frequency_grid
 
     scenario, results, _ = one_rail_run
@@ -142,14 +140,19 @@ def test_one_rail_velocity_is_half_the_symmetric_plus_half_the_antisymmetric(one
                                    max_frequency=scenario.analysis.frequency_max)
     points = pipeline.receiver_points(scenario, models)
     tables = {load: with_zero_frequency(pipeline.mobilities.transfer_mobilities(
-        models.track, models.soil, grid[1:], points, load=load)) for load in LOADS}
+        models.track, models.soil, grid[1:], points, load=load))
+        for load in ("both_rails", "one_rail", "antisymmetric")}
     actual = pipeline.combine(scenario, models, forces, {"one_rail": tables["one_rail"]})
+    actual = actual["velocity"].values
     symmetric = tables["both_rails"]["mobility"].values
     antisymmetric = 2.0 * tables["one_rail"]["mobility"].values - symmetric
-    expected = 0.5 * (receiver_velocity_fixed(force, step, symmetric, grid)
-                      + receiver_velocity_fixed(force, step, antisymmetric, grid))
-    np.testing.assert_allclose(actual["velocity"].values, expected, rtol=0,
-                               atol=1e-12 * np.abs(expected).max())
+    v_symmetric = receiver_velocity_fixed(force, step, symmetric, grid)
+    expected = 0.5 * (v_symmetric + receiver_velocity_fixed(force, step, antisymmetric, grid))
+    np.testing.assert_allclose(actual, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+    modelled = receiver_velocity_fixed(force, step, tables["antisymmetric"]["mobility"].values,
+                                       grid)
+    np.testing.assert_allclose(actual, 0.5 * (v_symmetric + modelled), rtol=0,
+                               atol=3e-3 * np.abs(expected).max())
 
 
 @pytest.mark.slow

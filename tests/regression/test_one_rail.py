@@ -129,7 +129,8 @@ def test_one_rail_velocity_is_half_the_symmetric_plus_half_the_antisymmetric(one
     equality is round-off, 1e-12 of the largest velocity: the mobilities are computed on the FFT
     grid of the record, so no interpolation (polar, not linear in the mobility) enters. With
     M_a from the model's own antisymmetric load case it holds to the k_y integrals: three
-    adaptive integrals, each to 1e-3 of its mobility, so 3e-3 of the largest velocity."""
+    adaptive integrals, each to 1e-3 of its mobility, so 3e-3 of the largest velocity (the
+    bound; measured 1.1e-6, the three solves sharing their interface meshes)."""
     from railvib.propagation import mobility_frequency_grid
 
     scenario, results, _ = one_rail_run

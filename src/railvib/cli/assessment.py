@@ -84,11 +84,14 @@ class _StepProgress:
 
 def summary_table(results, *, component: str = "z") -> Table:
     """The printed summary: the indicators per receiver of one component (vertical by default),
-    in mm/s and dB; a component zero by symmetry reads "zero by symmetry"."""
+    in mm/s and dB, with the side of the track where a defect is on one rail; a component zero
+    by symmetry reads "zero by symmetry"."""
     from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
 
     c = {"component": component}
-    table = Table("receiver", f"PPV {component} [mm/s]", "PPV vector [mm/s]",
+    sides = results["receiver_side"].values if "receiver_side" in results.coords else None
+    table = Table("receiver", *(["side"] if sides is not None else []),
+                  f"PPV {component} [mm/s]", "PPV vector [mm/s]",
                   f"MTVV {component} [mm/s]", f"MTVV Wm {component} [mm/s2]", f"VdB {component}",
                   f"KB_Fmax {component} [mm/s]", "DIN 4150-3 PPV/limit",
                   title="ground vibration (dynamic contribution)", title_justify="left")
@@ -99,7 +102,8 @@ def summary_table(results, *, component: str = "z") -> Table:
                 return ZERO_BY_SYMMETRY
             return f"{scale * float(results[name].sel(c)[i]):.{digits}}"
 
-        table.add_row(str(receiver), cell("ppv", 1e3, "3g"),
+        table.add_row(str(receiver), *([str(sides[i])] if sides is not None else []),
+                      cell("ppv", 1e3, "3g"),
                       f"{1e3 * float(results['ppv_vector'][i]):.3g}",
                       cell("mtvv", 1e3, "3g"), cell("mtvv_wm", 1e3, "3g"), cell("vdb", 1.0, "1f"),
                       cell("kb_fmax", 1e3, "3g"), f"{float(results['din4150_3_ratio'][i]):.2f}")

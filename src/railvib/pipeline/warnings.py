@@ -3,8 +3,8 @@
 Each warning is one sentence, stored in the results (attribute ``warnings``, a JSON list), shown
 at the top of ``report.html`` and printed by ``railvib run``:
 
-* loss of contact between a wheel and the rail (from the vehicle/track simulation): the force
-  after it is an impact, and a larger defect or speed makes it worse;
+* loss of contact between a wheel and the rail (from the vehicle/track simulation, of each
+  simulated rail): the force after it is an impact, and a larger defect or speed makes it worse;
 * a lumped foundation that follows the 2.5D track receptance with an error above
   :data:`FOUNDATION_ERROR_LIMIT` (the forces then rest on a poorer track model);
 * a k_y integral of the transfer mobilities whose error estimate exceeds the asked tolerance;
@@ -12,10 +12,14 @@ at the top of ``report.html`` and printed by ``railvib run``:
   far above it the scenario is refused);
 * the fixed source at a speed that is no longer small against the slowest Rayleigh wave
   (above :data:`FIXED_SOURCE_SPEED_RATIO` of it), where the motion of the forces matters;
+* defects on one rail whose time-domain track has a foundation fitted under a load on both
+  rails (:func:`railvib.pipeline.rails.rail_foundations`);
 * the notes of the model set-up (several defects with a fixed source, ...).
 """
 
 from __future__ import annotations
+
+import json
 
 import numpy as np
 
@@ -55,16 +59,26 @@ def run_warnings(scenario, models, forces, mobilities) -> list[str]:
     from railvib.soil.rayleigh import halfspace_rayleigh_velocity
 
     out = contact_loss_warnings(forces)
+    out.extend(json.loads(forces.attrs.get("other_rail_warnings", "[]")))
     error = float(forces.attrs.get("foundation_fitting_error", np.nan))
     if np.isfinite(error) and error > FOUNDATION_ERROR_LIMIT:
         out.append(f"the lumped foundation follows the 2.5D track receptance with an error of "
                    f"{error:.1%} (above {FOUNDATION_ERROR_LIMIT:.0%}): the forces rest on a "
                    "poorer track model; give the foundation explicitly or check the site")
-    achieved = float(mobilities.attrs.get("ky_relative_error", np.nan))
-    asked = float(mobilities.attrs.get("tolerance", np.nan))
-    if np.isfinite(achieved) and np.isfinite(asked) and achieved > asked:
-        out.append(f"the k_y integral of the transfer mobilities reached an estimated error of "
-                   f"{achieved:.2g}, above the tolerance {asked:.2g}")
+    if forces.attrs.get("rails", "both") != "both" and forces.attrs.get(
+            "foundation_source") == "fitted" and forces.attrs.get("foundation_load") != "one_rail":
+        out.append("defects on one rail: the time-domain track's foundation is fitted to the "
+                   "receptance under a load on both rails (the fit under a one-rail load is not "
+                   "available yet), so the wheel forces rest on the symmetric track")
+    tables = mobilities.values() if isinstance(mobilities, dict) else [mobilities]
+    for table in tables:
+        achieved = float(table.attrs.get("ky_relative_error", np.nan))
+        asked = float(table.attrs.get("tolerance", np.nan))
+        if np.isfinite(achieved) and np.isfinite(asked) and achieved > asked:
+            load = table.attrs.get("load", "both_rails")
+            out.append(f"the k_y integral of the transfer mobilities reached an estimated "
+                       f"error of {achieved:.2g}, above the tolerance {asked:.2g}"
+                       + ("" if load == "both_rails" else f" (load case {load})"))
     slowest = min(models.soil.layers, key=lambda layer: layer.shear_wave_velocity)
     rayleigh = float(halfspace_rayleigh_velocity(slowest.shear_wave_velocity,
                                                  slowest.compression_wave_velocity))

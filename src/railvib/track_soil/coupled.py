@@ -14,6 +14,10 @@ quantity is even in k_y, except the y component of the displacement, which is od
 .. math:: u(y) = \frac{1}{\pi}\int_0^\infty \tilde u(k_y)\cos(k_y y)\, dk_y, \qquad
           u_y(y) = \frac{-i}{\pi}\int_0^\infty \tilde u_y(k_y)\sin(k_y y)\, dk_y .
 
+The rail's displacement is integrated at the load (y = 0, the track receptance) and, when asked
+(``rail_positions``), at other points y_j of the loaded rail: the transfer receptances of the
+rail, with the same cos(k_y y_j) factor as a receiver.
+
 Load cases: "both_rails" is a unit force on each rail (the symmetric load); "one_rail" a unit
 force on the rail at x = +w/2 (half the symmetric plus half the antisymmetric load). The
 symmetric load needs only the symmetric half of the interface system (its rocking stiffness
@@ -21,11 +25,12 @@ and antisymmetric responses are left NaN, unused); "one_rail" solves both.
 
 Notation
 --------
-=====  ============  ============================================  =========
-k_y    wavenumber    wavenumber along the track                     rad/m
-f      frequency     frequency                                      Hz
-y_r    -             receiver coordinate along the track            m
-=====  ============  ============================================  =========
+=====  ==============  ============================================  =========
+k_y    wavenumber      wavenumber along the track                    rad/m
+f      frequency       frequency                                     Hz
+y_r    -               receiver coordinate along the track           m
+y_j    rail_positions  points of the loaded rail, from the load      m
+=====  ==============  ============================================  =========
 """
 
 from __future__ import annotations
@@ -47,14 +52,16 @@ CHUNK_ELEMENTS = 2_000_000
 
 
 class CoupledIntegrand:
-    """``self(i_frequency, k_y)`` -> integrand (n_point, 1 + 3 n_receiver): the rail
-    displacement at the loaded rail, then (x, y, z) at each receiver, with the factors of the
-    inverse transform over k_y ≥ 0 included; :meth:`transform` gives the same responses
-    without those factors. With `table` None the base is rigid."""
+    """``self(i_frequency, k_y)`` -> integrand (n_point, n_rail + 3 n_receiver): the
+    displacement of the loaded rail at each of `rail_positions` (default: at the load only,
+    n_rail = 1), then (x, y, z) at each receiver, with the factors of the inverse transform
+    over k_y ≥ 0 included; :meth:`transform` gives the same responses without those factors
+    (the rail's ũ repeated n_rail times). With `table` None the base is rigid."""
 
     def __init__(self, track, frequency, *, load: str, table: GreenTable | None = None,
                  grid: itf.InterfaceGrid | None = None, receivers=None,
-                 receiver_grid: ReceiverGrid | None = None, receiver_tables=None):
+                 receiver_grid: ReceiverGrid | None = None, receiver_tables=None,
+                 rail_positions=None):
         self.track = track
         self.omega = 2.0 * np.pi * np.asarray(frequency, float)
         self.load = load
@@ -62,7 +69,10 @@ class CoupledIntegrand:
         self.receivers = np.zeros((0, 3)) if receivers is None else np.asarray(receivers, float)
         self.receiver_grid = receiver_grid
         self.receiver_tables = receiver_tables
-        self.n_component = 1 + 3 * self.receivers.shape[0]
+        self.rail_positions = (np.zeros(1) if rail_positions is None
+                               else np.atleast_1d(np.asarray(rail_positions, float)))
+        self.n_rail = self.rail_positions.size
+        self.n_component = self.n_rail + 3 * self.receivers.shape[0]
 
     def __call__(self, i_freq, ky):
         return self._chunked(i_freq, ky, factors=True)
@@ -70,14 +80,16 @@ class CoupledIntegrand:
     def transform(self, i_freq, ky):
         """The wavenumber-domain responses themselves, ``ũ(k_y)`` per unit force (no factor of
         the inverse transform): shape (n_point, 1 + 3 n_receiver), the loaded rail's ũ, then
-        (x, y, z) at each receiver [m²/N]. Any sign of k_y."""
+        (x, y, z) at each receiver [m²/N] (n_rail columns of the rail's ũ, all equal). Any
+        sign of k_y."""
         return self._chunked(i_freq, ky, factors=False)
 
     def _chunked(self, i_freq, ky, *, factors):
         out = np.empty((i_freq.size, self.n_component), dtype=complex)
         if self.table is None:
-            rail = self._rail(track_response(self.track, ky, self.omega[i_freq]))
-            out[:] = rail / np.pi if factors else rail
+            out[:] = self._rail(track_response(self.track, ky, self.omega[i_freq]))
+            if factors:
+                out *= np.cos(ky[:, None] * self.rail_positions) / np.pi
             return out
         evaluate = self._evaluate if factors else self._transform
         for freqs, index in frequency_chunks(i_freq, self._nodes_per_pair()):
@@ -93,24 +105,26 @@ class CoupledIntegrand:
         return n
 
     def _rail(self, response):
-        """ũ of the loaded rail [m²/N], shape (n_component,) padded: (n_pair, n_component)."""
+        """ũ of the loaded rail [m²/N] in the n_rail first columns, shape (n_pair,
+        n_component), zero-padded."""
         if self.load == "both_rails":
             rail = response.rail_symmetric
         else:
             rail = 0.5 * (response.rail_symmetric + response.rail_antisymmetric)
         out = np.zeros((rail.size, self.n_component), dtype=complex)
-        out[:, 0] = rail
+        out[:, :self.n_rail] = rail[:, None]
         return out
 
     def _evaluate(self, freqs, ky):
         """Integrand for a chunk: freqs (n_q,) frequency indices, ky (n_q, n_p); returns
-        (n_q, n_p, n_component): ũ times cos(k_y y_r)/π, and −i sin(k_y y_r)/π for u_y."""
+        (n_q, n_p, n_component): ũ times cos(k_y y)/π (y = y_j on the rail, y_r at a
+        receiver), and −i sin(k_y y_r)/π for u_y."""
         out = self._transform(freqs, ky)
-        out[..., 0] /= np.pi
+        out[..., :self.n_rail] *= np.cos(ky[..., None] * self.rail_positions) / np.pi
         n_receiver = self.receivers.shape[0]
         if n_receiver == 0:
             return out
-        field = out[..., 1:].reshape(*ky.shape, n_receiver, 3)
+        field = out[..., self.n_rail:].reshape(*ky.shape, n_receiver, 3)
         y = self.receivers[:, 1]
         cos = np.cos(ky[..., None] * y) / np.pi
         sin = np.sin(ky[..., None] * y) / np.pi
@@ -142,7 +156,7 @@ class CoupledIntegrand:
             tractions = 0.5 * (tractions + soil.traction_rocking * response.base_rocking[:, None])
         field = radiated_field(self.table, self.receiver_grid, self.receiver_tables, freqs, ky,
                                tractions.reshape(n_q, n_p, -1))
-        out[..., 1:] = field.reshape(n_q, n_p, 3 * n_receiver)
+        out[..., self.n_rail:] = field.reshape(n_q, n_p, 3 * n_receiver)
         return out
 
 

@@ -78,6 +78,14 @@ def _check_options(load, tolerance, n_element):
         raise InputError("n_element", n_element, "an even integer >= 2")
 
 
+def _check_positions(positions) -> np.ndarray:
+    y = np.atleast_1d(np.asarray(positions, dtype=float))
+    if y.ndim != 1 or y.size == 0 or not np.all(np.isfinite(y)):
+        raise InputError("positions", positions, "a non-empty 1-D array of finite distances "
+                         "along the rail", unit="m")
+    return y
+
+
 def _check_receivers(receivers, half_width) -> np.ndarray:
     r = np.asarray(receivers, dtype=float)
     if r.ndim == 1 and r.size == 3:
@@ -110,34 +118,40 @@ def element_counts(track, soil, frequency, n_element=None) -> np.ndarray:
     return 8 * np.ceil(np.array(counts) / 8).astype(int)
 
 
-def _solve(track, soil, frequency, receivers, load, tolerance, n_element):
-    """Adaptive k_y integration, one mesh at a time; returns (rail receptance (n_f,),
-    displacement (n_rec, 3, n_f), relative error estimates of both, elements (n_f,))."""
+def _solve(track, soil, frequency, receivers, load, tolerance, n_element, rail_positions=None):
+    """Adaptive k_y integration, one mesh at a time; returns (rail receptance (n_rail, n_f)
+    at `rail_positions` (default the load point), displacement (n_rec, 3, n_f), relative
+    error estimates of both, elements (n_f,))."""
+    positions = np.zeros(1) if rail_positions is None else rail_positions
     if soil is None:
         rail, disp, rail_err, rel = _solve_mesh(track, None, frequency, receivers, load,
-                                                tolerance, 0)
+                                                tolerance, 0, positions)
         return rail, disp, rail_err, rel, np.zeros(frequency.size, dtype=int)
     counts = element_counts(track, soil, frequency, n_element)
-    rail = np.empty(frequency.size, dtype=complex)
+    rail = np.empty((positions.size, frequency.size), dtype=complex)
     disp = np.empty((receivers.shape[0], 3, frequency.size), dtype=complex)
-    rail_err = np.empty(frequency.size)
+    rail_err = np.empty((positions.size, frequency.size))
     rel = np.empty((receivers.shape[0], frequency.size))
     for n_e in np.unique(counts):  # a few meshes
         part = counts == n_e
-        rail[part], disp[..., part], rail_err[part], rel[:, part] = _solve_mesh(
-            track, soil, frequency[part], receivers, load, tolerance, int(n_e))
+        rail[:, part], disp[..., part], rail_err[:, part], rel[:, part] = _solve_mesh(
+            track, soil, frequency[part], receivers, load, tolerance, int(n_e), positions)
     return rail, disp, rail_err, rel, counts
 
 
-def coupled_integrand(track, soil, frequency, receivers, load, n_e):
+def coupled_integrand(track, soil, frequency, receivers, load, n_e, rail_positions=None):
     """The integrand of the k_y integral for frequencies that share the interface mesh of
     n_e elements (`soil` None: rigid base, rail only), its initial panels and tail starts
     (:func:`~railvib.track_soil.coupled.initial_edges`) and the blocks of components that
-    share a scale: returns ``(integrand, edges, tail, blocks)``."""
-    blocks = [np.array([0])]
+    share a scale (each rail position, each receiver): returns
+    ``(integrand, edges, tail, blocks)``. `rail_positions` [m]: points of the loaded rail,
+    default the load point only."""
+    n_rail = 1 if rail_positions is None else np.atleast_1d(rail_positions).size
+    blocks = [np.array([j]) for j in range(n_rail)]
     if soil is None:
         edges, tail = initial_edges(track, frequency)
-        return CoupledIntegrand(track, frequency, load=load), edges, tail, blocks
+        return (CoupledIntegrand(track, frequency, load=load, rail_positions=rail_positions),
+                edges, tail, blocks)
     half_width = 0.5 * track.footprint_width
     k0 = reference_wavenumber(soil, frequency)
     beta = soil_damping(soil)
@@ -158,24 +172,25 @@ def coupled_integrand(track, soil, frequency, receivers, load, n_e):
     edges, tail = initial_edges(track, frequency, reference_wavenumber=k0, damping=beta)
     integrand = CoupledIntegrand(track, frequency, load=load, table=table, grid=grid,
                                  receivers=receivers, receiver_grid=rgrid,
-                                 receiver_tables=receiver_tables)
-    blocks += [np.arange(1 + 3 * i, 4 + 3 * i) for i in range(receivers.shape[0])]
+                                 receiver_tables=receiver_tables, rail_positions=rail_positions)
+    blocks += [np.arange(n_rail + 3 * i, n_rail + 3 + 3 * i) for i in range(receivers.shape[0])]
     return integrand, edges, tail, blocks
 
 
-def _solve_mesh(track, soil, frequency, receivers, load, tolerance, n_e):
+def _solve_mesh(track, soil, frequency, receivers, load, tolerance, n_e, rail_positions):
     """The k_y integration for frequencies that share the interface mesh of n_e elements."""
     integrand, edges, tail, blocks = coupled_integrand(track, soil, frequency, receivers, load,
-                                                       n_e)
+                                                       n_e, rail_positions)
     result = integrate_adaptive(integrand, edges, tail, blocks=blocks, tolerance=tolerance)
     value, error = result.value, result.error
-    rail = value[:, 0]
-    n_rec = (value.shape[1] - 1) // 3
-    disp = value[:, 1:].reshape(frequency.size, n_rec, 3).transpose(1, 2, 0)
-    err = error[:, 1:].reshape(frequency.size, n_rec, 3).transpose(1, 2, 0)
+    n_rail = integrand.n_rail
+    rail = value[:, :n_rail].T
+    n_rec = (value.shape[1] - n_rail) // 3
+    disp = value[:, n_rail:].reshape(frequency.size, n_rec, 3).transpose(1, 2, 0)
+    err = error[:, n_rail:].reshape(frequency.size, n_rec, 3).transpose(1, 2, 0)
     scale = np.max(np.abs(disp), axis=1, keepdims=True)
     rel = np.max(err, axis=1) / np.where(scale[:, 0] > 0, scale[:, 0], np.inf)
-    return rail, disp, error[:, 0] / np.abs(rail), rel
+    return rail, disp, error[:, :n_rail].T / np.abs(rail), rel
 
 
 def _attrs(units, long_name):
@@ -205,6 +220,7 @@ def transfer_mobility_dataset(track, soil, frequency, receivers, *, load: str = 
     _check_options(load, tolerance, n_element)
     r = _check_receivers(receivers, 0.5 * track.footprint_width)
     rail, disp, _, rel, counts = _solve(track, soil, f, r, load, tolerance, n_element)
+    rail = rail[0]
     mobility = 2j * np.pi * f * disp
     data = xr.Dataset(
         {"mobility": (("receiver", "component", "frequency"), mobility,
@@ -263,8 +279,10 @@ def transfer_mobility(track, soil, frequency, receivers, *, load: str = "both_ra
 
 
 def track_receptance(track, soil, frequency, *, load: str = "both_rails",
-                     tolerance: float = 1e-6, n_element: int | None = None) -> np.ndarray:
-    """Rail displacement at the load point per unit force on each loaded rail.
+                     tolerance: float = 1e-6, n_element: int | None = None,
+                     positions=None) -> np.ndarray:
+    """Rail displacement at the load point (or at `positions` along the loaded rail) per unit
+    force on each loaded rail.
 
     Parameters
     ----------
@@ -278,12 +296,20 @@ def track_receptance(track, soil, frequency, *, load: str = "both_rails",
     load
         "both_rails" (a unit force on each rail, the displacement of either) or "one_rail".
     tolerance
-        Relative accuracy of the adaptive k_y integral.
+        Relative accuracy of the adaptive k_y integral (of each position's receptance).
+    n_element
+        Interface elements (even), as for :func:`transfer_mobility`.
+    positions
+        None (the driving point), or distances y along the loaded rail from the load [m],
+        shape (n_position,): the transfer receptances of the rail,
+        u(y) = (1/π) ∫_0^∞ ũ(k_y) cos(k_y y) dk_y
+        (:mod:`~railvib.track_soil.coupled`); y = 0 is the driving point.
 
     Returns
     -------
     ndarray
-        Complex receptance, shape (n_frequency,) [m/N].
+        Complex receptance [m/N], shape (n_frequency,), or (n_position, n_frequency) when
+        `positions` is given.
 
     Examples
     --------
@@ -305,5 +331,6 @@ def track_receptance(track, soil, frequency, *, load: str = "both_rails",
     _check_soil(soil, required=False)
     f = _check_frequency(frequency)
     _check_options(load, tolerance, n_element)
-    rail, _, _, _, _ = _solve(track, soil, f, np.zeros((0, 3)), load, tolerance, n_element)
-    return rail
+    y = None if positions is None else _check_positions(positions)
+    rail, _, _, _, _ = _solve(track, soil, f, np.zeros((0, 3)), load, tolerance, n_element, y)
+    return rail[0] if positions is None else rail

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import xarray as xr
 
-from railvib.pipeline.warnings import contact_loss_warnings, run_warnings
+from railvib.pipeline.warnings import contact_loss_warnings, foundation_warning, run_warnings
 from railvib.soil import Layer, SoilProfile
 
 SPEED = 10.0  # [m/s]
@@ -47,7 +47,7 @@ def test_a_poor_foundation_fit_an_unconverged_integral_and_a_fast_fixed_source_a
     mobilities = xr.Dataset(attrs={"ky_relative_error": 3e-3, "tolerance": 1e-3})
     warnings = run_warnings(scenario, models, _forces([], fitting_error=0.15), mobilities)
     assert len(warnings) == 4
-    assert "error of 15.0% (above 10%)" in warnings[0]
+    assert "errors of 15.0% at y = 0 m from the load (largest 15.0%, above 5%)" in warnings[0]
     assert "estimated error of 0.003, above the tolerance 0.001" in warnings[1]
     # the top layer's Rayleigh speed (nu = 1/3): 0.932 x 150 = 140 m/s; 40 m/s is 29 % of it
     assert "fixed source at 40 m/s, 29% of the slowest layer's Rayleigh speed (140 m/s)" \
@@ -61,3 +61,16 @@ def test_a_clean_run_has_no_warning():
     assert run_warnings(scenario, models, _forces([]), mobilities) == []
     moving, models = _run(speed=40.0, source_model="moving")
     assert run_warnings(moving, models, _forces([]), mobilities) == []
+
+
+def test_a_fitted_foundation_above_five_percent_names_the_error_of_each_target():
+    attrs = {"foundation_fitting_error": 0.068, "foundation_fit_errors": [0.068, 0.041],
+             "foundation_fit_positions": [0.0, 0.75], "foundation_fit_frequency_min": 1.0,
+             "foundation_fit_frequency_max": 100.0}
+    assert foundation_warning(attrs) == (
+        "the lumped foundation follows the 2.5D rail receptances over 1–100 Hz with errors of "
+        "6.8% at y = 0 m, 4.1% at y = 0.75 m from the load (largest 6.8%, above 5%): the "
+        "forces rest on a poorer track model; give the foundation explicitly or check the site")
+    # at the limit, and for a given foundation (no fit: NaN), nothing
+    assert foundation_warning({**attrs, "foundation_fitting_error": 0.05}) == ""
+    assert foundation_warning({"foundation_fitting_error": float("nan")}) == ""

@@ -120,6 +120,9 @@ def _merge_results(forces, mobilities, velocity, indicators, scenario, models,
         dataset = dataset.assign_coords(
             {f"receiver_{name}": ("receiver", values,
                                   {"units": "m", "long_name": f"receiver {name}"})})
+    # the foundation's values and, when fitted, its fit (Foundation.as_attrs, via the forces)
+    dataset.attrs.update({name: value for name, value in forces.attrs.items()
+                          if name.startswith("foundation_")})
     dataset.attrs.update(
         simulation_time_step=float(forces.attrs["time_step"]),
         foundation_source=str(forces.attrs.get("foundation_source", "")),

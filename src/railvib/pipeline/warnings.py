@@ -5,8 +5,9 @@ at the top of ``report.html`` and printed by ``railvib run``:
 
 * loss of contact between a wheel and the rail (from the vehicle/track simulation): the force
   after it is an impact, and a larger defect or speed makes it worse;
-* a lumped foundation that follows the 2.5D track receptance with an error above
-  :data:`FOUNDATION_ERROR_LIMIT` (the forces then rest on a poorer track model);
+* a lumped foundation that follows the 2.5D rail receptances (at the load and at the
+  neighbouring supports) with an error above :data:`FOUNDATION_ERROR_LIMIT` at any of them
+  (the forces then rest on a poorer track model), with the error of each;
 * a k_y integral of the transfer mobilities whose error estimate exceeds the asked tolerance;
 * the fixed source at a speed that is no longer small against the slowest Rayleigh wave
   (above :data:`FIXED_SOURCE_SPEED_RATIO` of it), where the motion of the forces matters;
@@ -17,11 +18,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["FIXED_SOURCE_SPEED_RATIO", "FOUNDATION_ERROR_LIMIT", "run_warnings"]
+__all__ = ["FIXED_SOURCE_SPEED_RATIO", "FOUNDATION_ERROR_LIMIT", "foundation_warning",
+           "run_warnings"]
 
-FOUNDATION_ERROR_LIMIT = 0.10
-"""Fitting error ε of the lumped foundation above which a warning is given (the validation
-report's bound for the default case)."""
+FOUNDATION_ERROR_LIMIT = 0.05
+"""Fitting error ε_j of the lumped foundation (any target) above which a warning is given: a few
+per cent is what the coupled lumped foundation reaches on a halfspace (Kouroussis et al. 2011,
+and the table of the validation check ``consistency.foundation_fit``)."""
 
 FIXED_SOURCE_SPEED_RATIO = 0.2
 """v / C_R above which the fixed source is flagged: the Doppler factor of the waves leaving
@@ -48,16 +51,33 @@ def contact_loss_warnings(forces) -> list[str]:
     return out
 
 
+def foundation_warning(attrs) -> str:
+    """The warning of a fitted foundation above :data:`FOUNDATION_ERROR_LIMIT`, naming the error
+    of each target, from the ``foundation_*`` attributes of the forces (`attrs`); "" if none."""
+    error = float(attrs.get("foundation_fitting_error", np.nan))
+    if not (np.isfinite(error) and error > FOUNDATION_ERROR_LIMIT):
+        return ""
+    errors = np.atleast_1d(attrs.get("foundation_fit_errors", [error]))
+    positions = np.atleast_1d(attrs.get("foundation_fit_positions", [0.0]))
+    each = ", ".join(f"{e:.1%} at y = {y:.3g} m" for e, y in zip(errors, positions, strict=False))
+    band = ""
+    if "foundation_fit_frequency_min" in attrs:
+        band = (f" over {attrs['foundation_fit_frequency_min']:.3g}–"
+                f"{attrs['foundation_fit_frequency_max']:.3g} Hz")
+    return (f"the lumped foundation follows the 2.5D rail receptances{band} with errors of "
+            f"{each} from the load (largest {error:.1%}, above {FOUNDATION_ERROR_LIMIT:.0%}): "
+            "the forces rest on a poorer track model; give the foundation explicitly or check "
+            "the site")
+
+
 def run_warnings(scenario, models, forces, mobilities) -> list[str]:
     """The warnings of a run (module docstring), in the order of the pipeline."""
     from railvib.soil.rayleigh import halfspace_rayleigh_velocity
 
     out = contact_loss_warnings(forces)
-    error = float(forces.attrs.get("foundation_fitting_error", np.nan))
-    if np.isfinite(error) and error > FOUNDATION_ERROR_LIMIT:
-        out.append(f"the lumped foundation follows the 2.5D track receptance with an error of "
-                   f"{error:.1%} (above {FOUNDATION_ERROR_LIMIT:.0%}): the forces rest on a "
-                   "poorer track model; give the foundation explicitly or check the site")
+    foundation = foundation_warning(forces.attrs)
+    if foundation:
+        out.append(foundation)
     achieved = float(mobilities.attrs.get("ky_relative_error", np.nan))
     asked = float(mobilities.attrs.get("tolerance", np.nan))
     if np.isfinite(achieved) and np.isfinite(asked) and achieved > asked:

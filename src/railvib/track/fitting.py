@@ -1,31 +1,51 @@
-r"""The lumped foundation fitted to the rail receptance of the 2.5D track/soil model.
+r"""The lumped foundation fitted to the rail receptances of the 2.5D track/soil model.
 
 The one-rail time-domain track (:mod:`.assembly`) has, in the frequency domain, the rail
-receptance at a rail seat
+receptance between the load at a rail seat and the rail at a distance y_j from it
 
-.. math:: H_l(\omega) = N^T (K + i\omega C - \omega^2 M)^{-1} N ,
+.. math:: H_l(y_j, \omega) = N(y_j)^T (K + i\omega C - \omega^2 M)^{-1} N(0) ,
 
 computed on a finite track of :data:`FIT_BAYS` bays loaded at its middle sleeper (all
-frequencies in one block-diagonal sparse solve). The target and the first guess come from the
-pipeline (:mod:`railvib.pipeline.foundation`), which also caches the fit. The five foundation values
-:math:`(m_f, k_f, d_f, k_c, d_c)` minimise the relative misfit to a target receptance
-:math:`H_t` (the 2.5D one of the same site, both rails loaded, which is the symmetric case the
-one-rail model represents),
+frequencies in one block-diagonal sparse solve). K, C and M are affine in the five foundation
+values :math:`p = (m_f, k_f, d_f, k_c, d_c)`, so the track is assembled three times per fit
+(:class:`LumpedTrack`) and a new p costs only the solve.
 
-.. math:: \min \sum_n \left|\frac{H_l(\omega_n) - H_t(\omega_n)}{H_t(\omega_n)}\right|^2,
-          \qquad \epsilon = \sqrt{\frac{\sum_n |H_l - H_t|^2}{\sum_n |H_t|^2}} ,
+Targets
+-------
+The targets are the 2.5D rail receptances of the same site at the driving point and at the
+neighbouring supports, :math:`H_t(y_j)` at :math:`y_j = j d`, j = 0 … :data:`FIT_SUPPORTS` − 1
+(:func:`railvib.track_soil.track_receptance` with ``positions``). The driving point alone does
+not determine the coupling: it fixes the stiffness the rail sees, not how the foundation shares
+a sleeper's load with its neighbours; the transfer receptances measure that sharing (the rail
+deflection basin). The coupling is what spreads the basin: on the homogeneous halfspace a fit to
+the driving point alone drops it (k_c → 0) and misses the 2.5D receptance at 2d by 29 %.
 
-over log-parameters (``scipy.optimize.least_squares``); ε is the reported fitting error. The
-fit covers :data:`FIT_FREQUENCIES` (below 100 Hz, where the lumped model is valid).
+Misfit and weights
+------------------
+The fitting error of target j is the relative RMS misfit over the fitting frequencies,
 
-A coupling the receptance does not determine is dropped. If setting k_c = d_c = 0 (the other
-values as fitted) changes the lumped receptance by less than :data:`COUPLING_EFFECT` (relative,
-measured as ε), far below the accuracy of the 2.5D target (about 2e-2, its interface mesh),
-the foundation has no coupling and m_f, k_f, d_f are fitted again without it. On the default
-Brussels site the fit drives k_c towards its bound (a few hundred N/m against k_f ~ 1e8 N/m, a
-different value from run to run) and ε is the same without it to 1e-7. Without the coupling
-the track matrix has half its bandwidth, and the time loop runs on the band solve
-(:mod:`railvib._linalg.band`), about 20 % faster.
+.. math:: \epsilon_j = \sqrt{\frac{\sum_n |H_l(y_j, \omega_n) - H_t(y_j, \omega_n)|^2}
+                                   {\sum_n |H_t(y_j, \omega_n)|^2}} ,
+
+and the fit minimises :math:`\sum_j \epsilon_j^2` over log-parameters
+(``scipy.optimize.least_squares``): each target is measured against its own size, so the
+transfer receptance at 2d, a fifth of the driving point and less, counts as much as the driving
+point, and the fit minimises exactly the errors it reports. The frequencies are log-spaced
+(:data:`FIT_FREQUENCIES`, 1–100 Hz, where the lumped model is meant to hold), so every decade
+counts alike. The reported ``fitting_error`` is the largest :math:`\epsilon_j`. The minimum is
+not unique in general (a soft, strongly coupled chain and a stiffer, weakly coupled one can
+give similar basins): the fit starts from the first guess with :data:`COUPLING_STARTS` ratios
+k_c/k_f and keeps the best.
+
+Whether the data determine the coupling
+---------------------------------------
+A coupling value is dropped (set to 0) only if the targets cannot see it: if setting it to 0,
+the other values as fitted, changes every target by less than :data:`COUPLING_EFFECT`
+(relative, measured as ε_j), far below the accuracy of the 2.5D targets (about 2e-2, their
+interface mesh); the remaining values are then fitted again. With the transfer targets this
+happens only for a site whose foundation has no coupling (the test in ``tests/track``); the
+driving-point-only fit dropped it on every preset. Without the coupling the track matrix has
+half its bandwidth, and the time loop runs on the band solve (:mod:`railvib._linalg.band`).
 
 Notation
 --------
@@ -35,11 +55,16 @@ k_f    stiffness            foundation stiffness to the base            N/m
 d_f    damping              foundation damping to the base              N s/m
 k_c    coupling_stiffness   coupling stiffness to the neighbours        N/m
 d_c    coupling_damping     coupling damping to the neighbours          N s/m
+y_j    positions            rail points from the load, j d              m
 H      receptance           rail displacement per unit rail force       m/N
+ε_j    target_errors        relative RMS misfit of target j             -
 =====  ===================  ==========================================  =====
 """
 
 from __future__ import annotations
+
+import dataclasses
+import math
 
 import numpy as np
 import scipy.optimize
@@ -49,80 +74,258 @@ import scipy.sparse.linalg
 from railvib.track.assembly import assemble_track
 from railvib.track.support import Foundation, OneRailTrack
 
-FIT_FREQUENCIES = np.geomspace(2.0, 100.0, 16)
-"""Frequencies [Hz] of the fit: 16 per 1.7 decades up to the 100 Hz validity limit."""
+FIT_FREQUENCIES = np.geomspace(1.0, 100.0, 21)
+"""Frequencies [Hz] of the fit: 10 per decade from 1 Hz to the 100 Hz validity limit."""
+
+FIT_SUPPORTS = 2
+"""Targets at the driving point and the next FIT_SUPPORTS − 1 supports (y = 0, d, 2d). At 3d the
+2.5D receptance is a few per cent of the driving point on the preset sites, as large as the
+difference of discrete and smeared supports, so it is not a target."""
 
 COUPLING_EFFECT = 1e-4
-"""Smallest relative change of the receptance that keeps a fitted coupling."""
+"""Smallest relative change of the targets that keeps a fitted coupling value."""
+
+COUPLING_STARTS = (0.1, 1.0, 4.0)
+"""Starting ratios k_c/k_f (and d_c/d_f) of the fit."""
+
+MAX_COUPLING_RATIO = 4.0
+"""Largest k_c/k_f and d_c/d_f of the fit. The coupled masses alone carry a static load to the
+n-th neighbour as e^{-αn}, cosh α = 1 + k_f/(2k_c): at k_c = 4 k_f, α = 0.49, 2 % after 8
+sleepers (6 m at 0.75 m, the track the time-domain passage keeps beyond its outer wheels,
+:data:`railvib.dynamics.simulate.TRACK_MARGIN`) and 6e-5 at the ends of the fitting track.
+A stiffer chain fits the layered sites' targets better only through the free ends of the finite
+track (a fit to 40 bays without the bound changed by 15 % on 160 bays), a foundation the
+time-domain track, with its shorter margin, would not reproduce."""
 
 FIT_BAYS = 40
 """Sleeper bays of the finite track used for the lumped receptance (±15 m at 0.75 m)."""
 
 _NAMES = ("mass", "stiffness", "damping", "coupling_stiffness", "coupling_damping")
+_SPAN = 5.0
+"""The fitted m_f, k_f, d_f lie within a factor e^5 ≈ 150 of the first guess; the coupling
+ratios between e^-12 (no coupling to the targets' accuracy) and MAX_COUPLING_RATIO."""
 
 
-def lumped_receptance(track, foundation: Foundation, frequency, *, n_bay: int = FIT_BAYS,
-                      elements_per_bay: int = 2) -> np.ndarray:
-    """Receptance H_l [m/N], shape (n_frequency,), of the one-rail lumped track at a rail seat
-    over a sleeper, at `frequency` [Hz] (module docstring)."""
-    one_rail = OneRailTrack.from_track(track)
-    d = one_rail.sleeper_spacing
-    model = assemble_track(one_rail, foundation, y_start=-0.5 * n_bay * d, n_sleeper=n_bay + 1,
-                           elements_per_bay=elements_per_bay)
-    omega = 2 * np.pi * np.atleast_1d(np.asarray(frequency, dtype=float))
-    pattern = (abs(model.stiffness) + abs(model.damping) + abs(model.mass)).tocoo()
-    rows, cols = pattern.row, pattern.col
-
-    def values(matrix):
-        return np.asarray(matrix.tocsr()[rows, cols]).ravel()
-
-    k, c, m = values(model.stiffness), values(model.damping), values(model.mass)
-    n, n_f = model.n_dof, omega.size
-    data = k[None, :] + 1j * omega[:, None] * c[None, :] - omega[:, None] ** 2 * m[None, :]
-    offset = n * np.arange(n_f)[:, None]
-    system = scipy.sparse.csc_matrix((data.ravel(), ((rows + offset).ravel(),
-                                                     (cols + offset).ravel())),
-                                     shape=(n * n_f, n * n_f))
-    load = model.load_vector([0.0], [1.0])
-    u = scipy.sparse.linalg.spsolve(system, np.tile(load, n_f).astype(complex))
-    return u.reshape(n_f, n) @ load
+def fit_positions(track) -> np.ndarray:
+    """Rail points [m] of the targets: y_j = j d, j < FIT_SUPPORTS (d: sleeper spacing)."""
+    return OneRailTrack.from_track(track).sleeper_spacing * np.arange(FIT_SUPPORTS)
 
 
-def fit_foundation(track, frequency, receptance, *, initial: Foundation) -> Foundation:
-    """The :class:`Foundation` whose lumped receptance fits `receptance` [m/N] at `frequency`
-    [Hz] (module docstring), starting from `initial`; its ``fitting_error`` is ε."""
-    one_rail = OneRailTrack.from_track(track)
-    target = np.asarray(receptance, dtype=complex)
-    start = np.array([getattr(initial, n) for n in _NAMES], dtype=float)
-    start[3] = max(start[3], 0.1 * start[1])
-    start[4] = max(start[4], 0.1 * start[2])
-    x0 = np.log(start)
-    lower = x0 - np.array([5.0, 5.0, 5.0, 12.0, 12.0])
-    upper = x0 + 5.0
+@dataclasses.dataclass(frozen=True)
+class FittedFoundation(Foundation):
+    """A :class:`Foundation` fitted to the 2.5D receptances, with what it was fitted to.
 
-    def foundation(x, **extra):
-        values = dict(zip(_NAMES, np.exp(x), strict=False))
-        if x.size == 3:                                    # the uncoupled foundation
-            values.update(coupling_stiffness=0.0, coupling_damping=0.0)
-        return Foundation(**values, **extra)
+    ``fitting_error`` is the largest of ``target_errors``.
 
-    def residual(x):
-        misfit = (lumped_receptance(one_rail, foundation(x), frequency) - target) / np.abs(target)
-        return np.concatenate([misfit.real, misfit.imag])
+    Parameters
+    ----------
+    positions
+        Rail points y_j of the targets, from the load [m].
+    target_errors
+        ε_j of each target [-] (module docstring).
+    frequency_min, frequency_max
+        Range of the fitting frequencies [Hz].
+    load
+        The 2.5D load case of the targets: ``"both_rails"`` or ``"one_rail"``.
+    """
 
-    def least_squares(x_start, low, high):
-        return scipy.optimize.least_squares(residual, x_start, bounds=(low, high), x_scale=1.0,
-                                            xtol=1e-10, ftol=1e-12, max_nfev=400).x
+    positions: tuple[float, ...] = ()
+    target_errors: tuple[float, ...] = ()
+    frequency_min: float = math.nan
+    frequency_max: float = math.nan
+    load: str = "both_rails"
 
-    def relative(receptance, reference):
-        return float(np.sqrt(np.sum(np.abs(receptance - reference) ** 2)
-                             / np.sum(np.abs(target) ** 2)))
+    def as_attrs(self) -> dict:
+        """The values and the fit as flat result attributes."""
+        return {**super().as_attrs(),
+                "foundation_fit_positions": [float(y) for y in self.positions],
+                "foundation_fit_errors": [float(e) for e in self.target_errors],
+                "foundation_fit_frequency_min": float(self.frequency_min),
+                "foundation_fit_frequency_max": float(self.frequency_max),
+                "foundation_fit_load": self.load}
 
-    x = least_squares(x0, lower, upper)
-    coupled = lumped_receptance(one_rail, foundation(x), frequency)
-    without = lumped_receptance(one_rail, foundation(x[:3]), frequency)
-    if relative(without, coupled) < COUPLING_EFFECT:
-        x = least_squares(x[:3], lower[:3], upper[:3])
-        fitted = lumped_receptance(one_rail, foundation(x), frequency)
-        return foundation(x, source="fitted", fitting_error=relative(fitted, target))
-    return foundation(x, source="fitted", fitting_error=relative(coupled, target))
+
+class LumpedTrack:
+    """The one-rail lumped track of `track` on any foundation, for the receptances of a fit.
+
+    K, C and M are affine in the foundation values (:mod:`.assembly`: m_f/2 on the foundation
+    mass, k_f/2, d_f/2 to the base, k_c/2, d_c/2 between neighbours), so three assemblies give
+    the part without foundation and the part per unit of each value.
+    """
+
+    def __init__(self, track, frequency, positions=None, *, n_bay: int = FIT_BAYS,
+                 elements_per_bay: int = 2):
+        one_rail = OneRailTrack.from_track(track)
+        d = one_rail.sleeper_spacing
+        y = None if positions is None else np.atleast_1d(np.asarray(positions, dtype=float))
+        if y is not None and np.any(np.abs(y) > 0.5 * n_bay * d):
+            raise ValueError(f"positions beyond the finite track (±{0.5 * n_bay * d:g} m)")
+
+        def assemble(values):
+            return assemble_track(one_rail, Foundation(*values), y_start=-0.5 * n_bay * d,
+                                  n_sleeper=n_bay + 1, elements_per_bay=elements_per_bay)
+
+        a = assemble((1.0, 1.0, 1.0, 0.0, 0.0))
+        b = assemble((2.0, 2.0, 2.0, 0.0, 0.0))
+        c = assemble((1.0, 1.0, 1.0, 1.0, 1.0))
+        pattern = (abs(c.stiffness) + abs(c.damping) + abs(c.mass)
+                   + abs(b.stiffness) + abs(b.mass)).tocoo()
+        self.rows, self.cols = pattern.row, pattern.col
+
+        def values(matrix):
+            return np.asarray(matrix.tocsr()[self.rows, self.cols]).ravel()
+
+        k_a, c_a, m_a = values(a.stiffness), values(a.damping), values(a.mass)
+        unit_mass, unit_base = values(b.mass) - m_a, values(b.stiffness) - k_a
+        unit_coupling = values(c.stiffness) - k_a
+        # rows: what multiplies m_f, k_f, d_f, k_c, d_c; the track's own part separately
+        self.mass0, self.stiffness0, self.damping0 = m_a - unit_mass, k_a - unit_base, c_a - (
+            values(b.damping) - c_a)
+        self.unit_mass, self.unit_base, self.unit_coupling = unit_mass, unit_base, unit_coupling
+        self.omega = 2 * np.pi * np.atleast_1d(np.asarray(frequency, dtype=float))
+        self.n_dof = a.n_dof
+        self.load = a.load_vector([0.0], [1.0])
+        self.positions = y
+        # the rail displacement at y is N(y)·u, N(y) the load vector of a unit force at y
+        self.observe = (self.load[None, :] if y is None
+                        else np.stack([a.load_vector([p], [1.0]) for p in y]))  # a few points
+
+    def _system(self, values):
+        """The block-diagonal dynamic stiffness K + iωC − ω²M of all frequencies (sparse)."""
+        m_f, k_f, d_f, k_c, d_c = values
+        k = self.stiffness0 + k_f * self.unit_base + k_c * self.unit_coupling
+        c = self.damping0 + d_f * self.unit_base + d_c * self.unit_coupling
+        m = self.mass0 + m_f * self.unit_mass
+        w = self.omega[:, None]
+        data = k[None, :] + 1j * w * c[None, :] - w**2 * m[None, :]
+        n, n_f = self.n_dof, self.omega.size
+        offset = n * np.arange(n_f)[:, None]
+        return scipy.sparse.csc_matrix((data.ravel(), ((self.rows + offset).ravel(),
+                                                       (self.cols + offset).ravel())),
+                                       shape=(n * n_f, n * n_f))
+
+    def receptance(self, foundation: Foundation) -> np.ndarray:
+        """H_l [m/N]: shape (n_frequency,) without positions, else (n_position, n_frequency)."""
+        values = [getattr(foundation, name) for name in _NAMES]
+        n, n_f = self.n_dof, self.omega.size
+        u = scipy.sparse.linalg.spsolve(self._system(values),
+                                        np.tile(self.load, n_f).astype(complex))
+        out = self.observe @ u.reshape(n_f, n).T
+        return out[0] if self.positions is None else out
+
+    def receptance_derivatives(self, values) -> tuple[np.ndarray, np.ndarray]:
+        """H_l (n_position, n_frequency) [m/N] and its derivatives with respect to the five
+        `values` (m_f, k_f, d_f, k_c, d_c), shape (5, n_position, n_frequency).
+
+        A = K + iωC − ω²M is symmetric, so with A u = N(0) and A v_j = N(y_j),
+        ∂H_l(y_j)/∂p = −v_j^T (∂A/∂p) u: one factorisation, 1 + n_position solves.
+        """
+        n, n_f = self.n_dof, self.omega.size
+        lu = scipy.sparse.linalg.splu(self._system(values))
+        rhs = np.concatenate([self.load[None, :], self.observe])             # (1 + n_pos, n)
+        solved = lu.solve(np.tile(rhs, (1, n_f)).T.astype(complex))          # (n n_f, 1 + n_pos)
+        solved = solved.T.reshape(rhs.shape[0], n_f, n)
+        u, v = solved[0], solved[1:]
+        h = np.einsum("jn,fn->jf", self.observe, u)
+        product = v[:, :, self.rows] * u[None, :, self.cols]                # (n_pos, n_f, nnz)
+        units = np.stack([self.unit_mass, self.unit_base, self.unit_coupling], axis=1)
+        mass, base, coupling = np.moveaxis(product.real @ units + 1j * (product.imag @ units),
+                                           -1, 0)
+        w = self.omega
+        derivative = -np.stack([-w**2 * mass, base, 1j * w * base, coupling, 1j * w * coupling])
+        return h, derivative
+
+
+def lumped_receptance(track, foundation: Foundation, frequency, *, positions=None,
+                      n_bay: int = FIT_BAYS, elements_per_bay: int = 2) -> np.ndarray:
+    """Receptance H_l [m/N] of the one-rail lumped track loaded at a rail seat over a sleeper,
+    at `frequency` [Hz] (module docstring): at the load, shape (n_frequency,), or, with
+    `positions` [m] (distances along the rail from the load, within ±n_bay d/2), at each
+    position, shape (n_position, n_frequency)."""
+    return LumpedTrack(track, frequency, positions, n_bay=n_bay,
+                       elements_per_bay=elements_per_bay).receptance(foundation)
+
+
+def target_errors(receptance, target) -> np.ndarray:
+    """ε_j [-] of each target (module docstring): `receptance` and `target` [m/N], shape
+    (n_position, n_frequency) (or (n_frequency,): one target)."""
+    h, t = np.atleast_2d(receptance), np.atleast_2d(target)
+    return np.sqrt(np.sum(np.abs(h - t) ** 2, axis=1) / np.sum(np.abs(t) ** 2, axis=1))
+
+
+def fit_foundation(track, frequency, receptance, *, initial: Foundation, positions=None,
+                   load: str = "both_rails") -> FittedFoundation:
+    """The foundation whose lumped receptances fit `receptance` [m/N] at `frequency` [Hz]
+    (module docstring), starting from `initial`.
+
+    `receptance` is the driving-point receptance, shape (n_frequency,), or, with `positions`
+    [m] (the rail points of the targets, from the load), shape (n_position, n_frequency).
+    `load` records the 2.5D load case of the targets. Returns a :class:`FittedFoundation`
+    whose ``target_errors`` are the ε_j and ``fitting_error`` the largest.
+    """
+    frequency = np.atleast_1d(np.asarray(frequency, dtype=float))
+    y = np.zeros(1) if positions is None else np.atleast_1d(np.asarray(positions, dtype=float))
+    target = np.atleast_2d(np.asarray(receptance, dtype=complex))
+    if target.shape != (y.size, frequency.size):
+        raise ValueError(f"receptance of shape {target.shape}, expected "
+                         f"{(y.size, frequency.size)} (positions, frequencies)")
+    lumped = LumpedTrack(track, frequency, y)
+    scale = np.sqrt(np.sum(np.abs(target) ** 2, axis=1, keepdims=True))
+    # parameters: log m_f, log k_f, log d_f, log(k_c/k_f), log(d_c/d_f)
+    guess = np.log([initial.mass, initial.stiffness, initial.damping])
+    lower = np.concatenate([guess - _SPAN, [-12.0, -12.0]])
+    upper = np.concatenate([guess + _SPAN, np.log([MAX_COUPLING_RATIO] * 2)])
+
+    def values_of(x, free):
+        """The five values (m_f, k_f, d_f, k_c, d_c) of the parameters x of the `free` ones."""
+        p = np.full(5, -np.inf)
+        p[free] = x
+        v = np.exp(p)
+        v[3:] *= v[1:3]
+        return v
+
+    def receptance(values):
+        return np.atleast_2d(lumped.receptance(Foundation(*values)))
+
+    def fit(x_start, free):
+        def residual(x):
+            misfit = (receptance(values_of(x, free)) - target) / scale
+            return np.concatenate([misfit.real.ravel(), misfit.imag.ravel()])
+
+        def jacobian(x):
+            values = values_of(x, free)
+            _, derivative = lumped.receptance_derivatives(values)
+            # ∂values/∂x: each value is its own exponential, k_c and d_c also scale with
+            # k_f and d_f (the ratios)
+            chain = np.diag(values)
+            chain[3, 1], chain[4, 2] = values[3], values[4]
+            d_h = np.einsum("ijf,ik->kjf", derivative, chain)[free] / scale[None]
+            d_h = d_h.reshape(int(free.sum()), -1).T
+            return np.concatenate([d_h.real, d_h.imag])
+
+        x_start = np.clip(x_start, lower[free] + 1e-9, upper[free] - 1e-9)
+        return scipy.optimize.least_squares(residual, x_start, jac=jacobian,
+                                            bounds=(lower[free], upper[free]), x_scale=1.0,
+                                            xtol=1e-10, ftol=1e-12, max_nfev=400)
+
+    free = np.ones(5, dtype=bool)
+    best = min((fit(np.concatenate([guess, np.log([ratio, ratio])]), free)
+                for ratio in COUPLING_STARTS), key=lambda solution: solution.cost)
+    x = best.x
+    # drop a coupling value the targets cannot see (module docstring), then fit the rest again
+    fitted = receptance(values_of(x, free))
+    for i in (3, 4):
+        trial = free.copy()
+        trial[i] = False
+        change = np.abs(receptance(values_of(x[trial[free]], trial)) - fitted)
+        if np.all(np.sqrt(np.sum(change**2, axis=1)) / scale[:, 0] < COUPLING_EFFECT):
+            x, free = x[trial[free]], trial
+    if not np.all(free):
+        x = fit(x, free).x
+    values = values_of(x, free)
+    errors = target_errors(receptance(values), target)
+    return FittedFoundation(*values, source="fitted", fitting_error=float(errors.max()),
+                            positions=tuple(float(v) for v in y),
+                            target_errors=tuple(float(e) for e in errors),
+                            frequency_min=float(frequency.min()),
+                            frequency_max=float(frequency.max()), load=load)

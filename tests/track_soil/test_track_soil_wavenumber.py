@@ -76,6 +76,30 @@ def test_inverse_transform_gives_the_space_domain_mobility(spectrum):
     assert predicted / 5 < np.max(error / scale[..., :1]) < 5 * predicted
 
 
+def test_rail_transform_integrates_to_the_transfer_receptances(spectrum):
+    """u_rail(y) = (1/π) ∫_0^∞ ũ_rail cos(k y) dk on the soil, y = d and 2d: the trapezoid sum
+    of the spectrum plus the tail (1/π) ∫_{k_max}^∞ cos(k y) dk / (EI(1 + iη) k⁴), by QAWF."""
+    from scipy.integrate import quad
+
+    rail = spectrum["track_receptance_wavenumber"].values
+    bending = TRAM.rail_bending_stiffness * (1 + 1j * TRAM.rail_loss_factor)
+    y = np.array([TRAM.sleeper_spacing, 2 * TRAM.sleeper_spacing])
+    weights = _trapezoid_weights(WAVENUMBER)           # on [0, k_max]
+    inverse = np.stack([
+        2 * (rail * (weights * np.cos(WAVENUMBER * position))[:, None]).sum(axis=0)
+        / (2 * np.pi)
+        + quad(lambda k: k**-4, K_MAX, np.inf, weight="cos", wvar=position,
+               epsabs=1e-16, epsrel=1e-10)[0] / (np.pi * bending)
+        for position in y])
+    reference = track_receptance(TRAM, SOIL, FREQUENCY, n_element=N_ELEMENT, tolerance=1e-8,
+                                 positions=y)
+    # 1e-5 of the driving point (the transfer receptance at 2d is a few tenths of it): the tail
+    # is 9e-4 of the driving point, its first correction 2e-3 of the tail (as for y = 0 below)
+    scale = np.abs(track_receptance(TRAM, SOIL, FREQUENCY, n_element=N_ELEMENT, tolerance=1e-8))
+    np.testing.assert_array_less(np.abs(inverse - reference) / scale, 1e-5)
+    assert np.all(np.abs(reference[1]) < 0.7 * scale)     # a transfer value, not the driving one
+
+
 def test_rail_transform_integrates_to_the_track_receptance(spectrum):
     """u_rail(0) = (1/2π) ∫ ũ_rail dk: the trapezoid sum on [−k_max, k_max] plus the closed-
     form tail 2 (1/2π) ∫_{k_max}^∞ dk / (EI(1 + iη) k⁴) = 1/(3π EI (1 + iη) k_max³) (the rail

@@ -14,11 +14,14 @@ Targets
 -------
 The targets are the 2.5D rail receptances of the same site at the driving point and at the
 neighbouring supports, :math:`H_t(y_j)` at :math:`y_j = j d`, j = 0 … :data:`FIT_SUPPORTS` − 1
-(:func:`railvib.track_soil.track_receptance` with ``positions``). The driving point alone does
-not determine the coupling: it fixes the stiffness the rail sees, not how the foundation shares
-a sleeper's load with its neighbours; the transfer receptances measure that sharing (the rail
-deflection basin). The coupling is what spreads the basin: on the homogeneous halfspace a fit to
-the driving point alone drops it (k_c → 0) and misses the 2.5D receptance at 2d by 29 %.
+(y = 0, d, 2d; :func:`railvib.track_soil.track_receptance` with ``positions``), for the load
+case the caller asks (both rails, the symmetric case the one-rail model represents, or one
+rail). The driving point alone does not determine the coupling: it fixes the stiffness the rail
+sees, not how the foundation shares a sleeper's load with its neighbours; the transfer
+receptances measure that sharing (the rail deflection basin). On the homogeneous halfspace the
+driving-point-only fit drops the coupling and misses the 2.5D receptance at 2d by 29 %; the
+next support alone (y = d) barely determines it either (fitted to y = 0 and d, the RMS misfit
+is 4.3 % without coupling against 4.0 % with it), the second one does (20.7 % against 11.8 %).
 
 Misfit and weights
 ------------------
@@ -28,24 +31,37 @@ The fitting error of target j is the relative RMS misfit over the fitting freque
                                    {\sum_n |H_t(y_j, \omega_n)|^2}} ,
 
 and the fit minimises :math:`\sum_j \epsilon_j^2` over log-parameters
-(``scipy.optimize.least_squares``): each target is measured against its own size, so the
-transfer receptance at 2d, a fifth of the driving point and less, counts as much as the driving
-point, and the fit minimises exactly the errors it reports. The frequencies are log-spaced
-(:data:`FIT_FREQUENCIES`, 1–100 Hz, where the lumped model is meant to hold), so every decade
-counts alike. The reported ``fitting_error`` is the largest :math:`\epsilon_j`. The minimum is
+(``scipy.optimize.least_squares`` with the exact Jacobian,
+:meth:`LumpedTrack.receptance_derivatives`): each target is measured against its own size, so
+the transfer receptance at 2d, a fifth of the driving point and less, counts as much as the
+driving point, and the fit minimises exactly the errors it reports. The frequencies are
+log-spaced (:data:`FIT_FREQUENCIES`, 1–100 Hz, where the lumped model is meant to hold), so
+every decade counts alike. The reported ``fitting_error`` is the largest ε_j. The minimum is
 not unique in general (a soft, strongly coupled chain and a stiffer, weakly coupled one can
-give similar basins): the fit starts from the first guess with :data:`COUPLING_STARTS` ratios
-k_c/k_f and keeps the best.
+give similar basins): the fit starts from the first guess with each of
+:data:`COUPLING_STARTS` ratios k_c/k_f and keeps the best; the coupling ratios are bounded by
+:data:`MAX_COUPLING_RATIO`, so the foundation the fit finds does not depend on the length of
+the finite tracks (the fitting track's or the time-domain passage's).
 
 Whether the data determine the coupling
 ---------------------------------------
-A coupling value is dropped (set to 0) only if the targets cannot see it: if setting it to 0,
-the other values as fitted, changes every target by less than :data:`COUPLING_EFFECT`
-(relative, measured as ε_j), far below the accuracy of the 2.5D targets (about 2e-2, their
-interface mesh); the remaining values are then fitted again. With the transfer targets this
-happens only for a site whose foundation has no coupling (the test in ``tests/track``); the
-driving-point-only fit dropped it on every preset. Without the coupling the track matrix has
-half its bandwidth, and the time loop runs on the band solve (:mod:`railvib._linalg.band`).
+The coupling is kept if the fit without it (k_c = d_c = 0, m_f, k_f, d_f fitted again) has an
+RMS misfit √(Σ_j ε_j²) larger by more than :data:`COUPLING_EVIDENCE`, the order of the 2.5D
+targets' own accuracy (about 2e-2, their interface mesh); otherwise the targets cannot see it
+and the foundation has none. Of a kept coupling, a value whose removal changes every target by
+less than :data:`COUPLING_EFFECT` (a value at its lower bound) is set to 0. On the ballasted
+presets the coupling is kept on both soil presets (tests/track, and the table of the
+validation check ``consistency.foundation_fit``). Without coupling the track matrix has half
+its bandwidth, and the time loop runs on the band solve (:mod:`railvib._linalg.band`).
+
+Accuracy reached
+----------------
+One mass–spring–damper per sleeper with nearest-neighbour coupling, constant in frequency, is
+a small model of the soil: on the homogeneous halfspace it reaches ε = 3–4 % at y = 0 and d and
+7–10 % at 2d (both rails loaded; 2–5 % at all three with one rail loaded); on the layered
+Brussels soil, whose 3 m top layer resonates near 12 Hz, 8–11 % at 0 and d and 16–26 % at 2d
+(one rail loaded: 5–7 % and 13–16 %). The pipeline
+warns above 5 % (:data:`railvib.pipeline.warnings.FOUNDATION_ERROR_LIMIT`).
 
 Notation
 --------
@@ -77,13 +93,19 @@ from railvib.track.support import Foundation, OneRailTrack
 FIT_FREQUENCIES = np.geomspace(1.0, 100.0, 21)
 """Frequencies [Hz] of the fit: 10 per decade from 1 Hz to the 100 Hz validity limit."""
 
-FIT_SUPPORTS = 2
+FIT_SUPPORTS = 3
 """Targets at the driving point and the next FIT_SUPPORTS − 1 supports (y = 0, d, 2d). At 3d the
 2.5D receptance is a few per cent of the driving point on the preset sites, as large as the
 difference of discrete and smeared supports, so it is not a target."""
 
+COUPLING_EVIDENCE = 1e-2
+"""Smallest decrease of the RMS misfit √(Σ_j ε_j²) that the coupling must bring, against the fit
+without it, to be kept: the order of the 2.5D targets' own accuracy (about 2e-2, their interface
+mesh); a smaller gain is no evidence of a coupling."""
+
 COUPLING_EFFECT = 1e-4
-"""Smallest relative change of the targets that keeps a fitted coupling value."""
+"""Smallest relative change of the targets that keeps one kept coupling value (k_c or d_c)
+rather than 0."""
 
 COUPLING_STARTS = (0.1, 1.0, 4.0)
 """Starting ratios k_c/k_f (and d_c/d_f) of the fit."""
@@ -311,17 +333,24 @@ def fit_foundation(track, frequency, receptance, *, initial: Foundation, positio
     free = np.ones(5, dtype=bool)
     best = min((fit(np.concatenate([guess, np.log([ratio, ratio])]), free)
                 for ratio in COUPLING_STARTS), key=lambda solution: solution.cost)
-    x = best.x
-    # drop a coupling value the targets cannot see (module docstring), then fit the rest again
-    fitted = receptance(values_of(x, free))
-    for i in (3, 4):
-        trial = free.copy()
-        trial[i] = False
-        change = np.abs(receptance(values_of(x[trial[free]], trial)) - fitted)
-        if np.all(np.sqrt(np.sum(change**2, axis=1)) / scale[:, 0] < COUPLING_EFFECT):
-            x, free = x[trial[free]], trial
-    if not np.all(free):
-        x = fit(x, free).x
+    # whether the targets determine the coupling: the fit without it, against the fit with it
+    # (cost = Σ_j ε_j² / 2; module docstring)
+    uncoupled = np.array([True, True, True, False, False])
+    without = fit(best.x[:3], uncoupled)
+    if math.sqrt(2 * without.cost) - math.sqrt(2 * best.cost) <= COUPLING_EVIDENCE:
+        x, free = without.x, uncoupled
+    else:
+        x = best.x
+        # a coupling value without effect on the targets (at its bound) is 0 exactly
+        fitted = receptance(values_of(x, free))
+        for i in (3, 4):
+            trial = free.copy()
+            trial[i] = False
+            change = np.abs(receptance(values_of(x[trial[free]], trial)) - fitted)
+            if np.all(np.sqrt(np.sum(change**2, axis=1)) / scale[:, 0] < COUPLING_EFFECT):
+                x, free = x[trial[free]], trial
+        if not np.all(free):
+            x = fit(x, free).x
     values = values_of(x, free)
     errors = target_errors(receptance(values), target)
     return FittedFoundation(*values, source="fitted", fitting_error=float(errors.max()),

@@ -1,10 +1,11 @@
 """Validation checks of railvib: consistency of the two steps of the method.
 
 Step 1 (the vehicle/track simulation) runs on a lumped-foundation FE track whose foundation is
-fitted to the rail receptance that step 2 (the 2.5D track/soil model) computes for the same
-site (:mod:`railvib.track.fitting`). The check here recomputes both receptances for the default
-case, as the pipeline builds it, and shows the misfit over 1–100 Hz and the fitting error ε the
-pipeline reports (``foundation_fitting_error`` of the results).
+fitted to the rail receptances that step 2 (the 2.5D track/soil model) computes for the same
+site, at the load and at the next support (:mod:`railvib.track.fitting`). The first check
+fits every track preset the time domain builds on every soil preset, as the pipeline fits it,
+recomputes the driving-point and transfer receptances of both models and tabulates the errors
+reached (the ``foundation_fitting_error`` and ``foundation_fit_errors`` of the results).
 
 The second check runs the default case (at two receivers) with the moving source and compares
 it with the fixed source, wheel by wheel, and shows the two side by side.
@@ -19,6 +20,15 @@ from railvib.validation.checks.soil import compare, curves
 
 MODULE = "consistency"
 
+HALFSPACE_ERROR = 0.05
+"""Bound on every target's ε on the homogeneous halfspace: Kouroussis et al. (2011) report a few
+per cent for the coupled lumped foundation against a halfspace; the run warns above the same
+5 % on any site (:data:`railvib.pipeline.warnings.FOUNDATION_ERROR_LIMIT`)."""
+
+COUPLING_GAIN = 0.8
+"""The kept coupling must bring ε at the next support below this fraction of its value with
+k_c = d_c = 0 (the other values as fitted): measurably better, not within the noise."""
+
 
 def _default_site():
     """The track section and soil of the default scenario, built as
@@ -29,49 +39,103 @@ def _default_site():
     return scenario.track.to_model(), scenario.soil.to_model()
 
 
+def fitted_sites():
+    """``(track name, soil name, track, soil, foundation)`` for every track preset the time
+    domain builds on every soil preset, the foundation as the pipeline fits it, and the names
+    of the track presets it does not build yet."""
+    from railvib.errors import InputError, NotImplementedStepError
+    from railvib.pipeline import site_foundation
+    from railvib.scenario import preset_names, soil_preset, track_preset
+    from railvib.track import OneRailTrack
+
+    sites, not_built = [], []
+    for track_name in preset_names("track"):
+        track = track_preset(track_name)
+        try:
+            OneRailTrack.from_track(track)
+        except (NotImplementedStepError, InputError):   # a type the time domain refuses (yet)
+            not_built.append(track_name)
+            continue
+        for soil_name in preset_names("soil"):
+            soil = soil_preset(soil_name)
+            sites.append((track_name, soil_name, track, soil, site_foundation(track, soil)))
+    return sites, not_built
+
+
+def uncoupled(foundation):
+    """`foundation` with its coupling removed (k_c = d_c = 0), the other values kept."""
+    from railvib.track import Foundation
+
+    return Foundation(mass=foundation.mass, stiffness=foundation.stiffness,
+                      damping=foundation.damping)
+
+
 @check("consistency.foundation_fit")
 def foundation_fit() -> CheckResult:
-    from railvib.pipeline import site_foundation
-    from railvib.track import FIT_FREQUENCIES, lumped_receptance
+    from railvib.track import FIT_FREQUENCIES, lumped_receptance, target_errors
     from railvib.track_soil import track_receptance
 
+    sites, not_built = fitted_sites()
+    comparisons, table = [], []
+    for track_name, soil_name, track, soil, foundation in sites:
+        y = np.array(foundation.positions)
+        target = track_receptance(track, soil, FIT_FREQUENCIES, positions=y)
+        lumped = lumped_receptance(track, foundation, FIT_FREQUENCIES, positions=y)
+        errors = target_errors(lumped, target)
+        broken = target_errors(lumped_receptance(track, uncoupled(foundation), FIT_FREQUENCIES,
+                                                 positions=y), target)
+        site = f"{track_name} on {soil_name}"
+        for position, reported, error in zip(y, foundation.target_errors, errors, strict=True):
+            comparisons.append(compare(f"{site}: ε at y = {position:.3g} m recomputed, against "
+                                       "the fit's", reported, error, 1e-6))
+            if soil_name == "homogeneous_halfspace":
+                comparisons.append(Comparison(f"{site}: ε at y = {position:.3g} m", 0.0, error,
+                                              error, HALFSPACE_ERROR))
+        comparisons.append(Comparison(
+            f"{site}: ε at y = {y[-1]:.3g} m with the coupling kept, against k_c = d_c = 0",
+            float(broken[-1]), float(errors[-1]), float(errors[-1] / broken[-1]), COUPLING_GAIN))
+        table.append(f"{site}: " + ", ".join(f"{e:.1%}" for e in errors)
+                     + f" (k_c = {foundation.coupling_stiffness:.3g} N/m; without it "
+                     + ", ".join(f"{e:.1%}" for e in broken) + ")")
+
     track, soil = _default_site()
-    foundation = site_foundation(track, soil)           # as the pipeline fits it
-    target = track_receptance(track, soil, FIT_FREQUENCIES, load="both_rails")
-    lumped = lumped_receptance(track, foundation, FIT_FREQUENCIES)
-    epsilon = float(np.sqrt(np.sum(np.abs(lumped - target) ** 2)
-                            / np.sum(np.abs(target) ** 2)))
-    frequency = np.geomspace(1.0, 100.0, 25)
-    continuous = track_receptance(track, soil, frequency, load="both_rails")
-    lumped_curve = lumped_receptance(track, foundation, frequency)
-    misfit = np.abs(lumped_curve / continuous - 1)
-    worst = int(np.argmax(misfit))
+    from railvib.pipeline import site_foundation
+
+    foundation = site_foundation(track, soil)            # as the pipeline fits it
+    y = np.array(foundation.positions)
+    frequency = np.geomspace(1.0, 100.0, 31)
+    continuous = track_receptance(track, soil, frequency, positions=y)
+    lumped = lumped_receptance(track, foundation, frequency, positions=y)
+    broken = lumped_receptance(track, uncoupled(foundation), frequency, positions=y)
+    plots = []
+    for j, position in enumerate(y):
+        what = "driving point" if position == 0 else f"transfer to y = {position:.3g} m"
+        plots.append(Plot(
+            "frequency [Hz]", f"|rail receptance| [m/N], {what}",
+            (*curves(frequency, np.abs(continuous[j]), np.abs(lumped[j]),
+                     reference_label="2.5D track/soil", label="lumped-foundation FE track"),
+             Curve("lumped, k_c = d_c = 0", frequency, np.abs(broken[j]))),
+            xscale="log", yscale="log", title=f"default site, {what}"))
     return CheckResult(
         "consistency.foundation_fit", MODULE,
-        "Lumped-foundation FE track against the 2.5D receptance it was fitted to",
-        "The rail receptance of the one-rail FE track on the fitted lumped foundation "
-        "(Kouroussis et al. 2011, Soil Dyn. Earthq. Eng. 31) against the 2.5D track/soil "
-        "receptance (both rails loaded) of the default case (ballasted_tram_54e1 on the "
-        "brussels soil); ε = √(Σ|H_l − H_t|²/Σ|H_t|²) over the 16 fitting frequencies "
-        "2–100 Hz, recomputed here from the two receptances.",
-        (compare("fitting error ε recomputed, against the value the fit reports",
-                 foundation.fitting_error, epsilon, 1e-6),
-         Comparison("fitting error ε of the default case (2–100 Hz)", 0.0, epsilon, epsilon,
-                    0.10)),
-        (Plot("frequency [Hz]", "|rail receptance| [m/N]",
-              curves(frequency, np.abs(continuous), np.abs(lumped_curve),
-                     reference_label="2.5D track/soil", label="lumped-foundation FE track"),
-              xscale="log"),
-         Plot("frequency [Hz]", "phase of the rail receptance [rad]",
-              curves(frequency, np.angle(continuous), np.angle(lumped_curve),
-                     reference_label="2.5D track/soil", label="lumped-foundation FE track"),
-              xscale="log")),
-        "ε must be the number the fit reports (1e-6: the same receptances, recomputed). One "
-        "mass–spring–damper per sleeper cannot follow the layer resonances of a layered site "
-        f"(the largest misfit, {misfit[worst]:.0%} at {frequency[worst]:.0f} Hz, is near "
-        "them); 10 % bounds ε for the default case, where "
-        "Kouroussis et al. report a few per cent on a halfspace (asserted at 5 % in "
-        "tests/track).")
+        "Lumped-foundation FE track against the 2.5D receptances it was fitted to",
+        "The rail receptances, at the load and at the next support, of the one-rail FE track on "
+        "the fitted coupled lumped foundation (Kouroussis et al. 2011, Soil Dyn. Earthq. Eng. "
+        "31) against the 2.5D track/soil receptances (both rails loaded), for every ballasted "
+        "track preset on every soil preset; ε_j = √(Σ|H_l − H_t|²/Σ|H_t|²) over the "
+        f"{FIT_FREQUENCIES.size} fitting frequencies {FIT_FREQUENCIES[0]:.0f}–"
+        f"{FIT_FREQUENCIES[-1]:.0f} Hz, recomputed here from the two models.",
+        tuple(comparisons), tuple(plots),
+        "ε_j must be the numbers the fit reports (1e-6: the same receptances, recomputed). On "
+        f"the halfspace every ε_j is bounded by {HALFSPACE_ERROR:.0%} (Kouroussis et al. "
+        "report a few per cent). On the layered Brussels soil one mass–spring–damper per "
+        "sleeper cannot follow the layer resonance of the 3 m top layer (about 12 Hz), and "
+        "the fit reaches more than 5 %: the run then warns with the numbers. Removing the "
+        "fitted coupling must make the transfer target measurably worse (below "
+        f"{COUPLING_GAIN:g} of the uncoupled error). Errors reached (y = 0, d): "
+        + "; ".join(table) + "."
+        + (f" Not fitted (the time domain does not build them yet): {', '.join(not_built)}."
+           if not_built else ""))
 
 
 MOVING_RECEIVERS = ({"name": "2 m", "x": 2.725}, {"name": "8 m", "x": 8.725})

@@ -79,5 +79,5 @@ def test_position_zero_is_the_driving_point(tram_track):
 
 @pytest.mark.parametrize("positions", [[], [[0.0, 1.0]], [np.nan]])
 def test_bad_positions_are_refused_naming_the_field(tram_track, positions):
-    with pytest.raises(InputError, match="^positions"):
+    with pytest.raises(InputError, match=r"^positions"):
         track_receptance(tram_track, None, [10.0], positions=positions)

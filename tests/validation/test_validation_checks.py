@@ -14,7 +14,7 @@ from railvib.validation.report import MODULES
 
 SLOW = {
     "vehicle.kanes_method",  # the sympy KanesMethod reference and its layout compile, ~9 s
-    "consistency.foundation_fit",  # the 2.5D receptance and the foundation fit, ~20 s cold
+    "consistency.foundation_fit",  # 2.5D receptances and fits of every ballasted site, ~1 min cold
     "consistency.fixed_vs_moving_source",  # the default case, fixed and moving, ~1 min cold
 }
 

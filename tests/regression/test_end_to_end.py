@@ -72,6 +72,18 @@ def test_physics_of_the_default_case(default_run):
     # says so (and the report shows it), with the contact-loss intervals in the results
     warnings = json.loads(results.attrs["warnings"])
     assert any("lost contact" in w for w in warnings) and results["loss_wheel"].size > 0
+    # the fitted foundation travels with the results: its values, the error of each target
+    # (driving point and the next two supports), the frequency range; on the layered default
+    # site it is above 5 % and the run says so with the numbers
+    assert results.attrs["foundation_source"] == "fitted"
+    assert results.attrs["foundation_coupling_stiffness"] > 0
+    np.testing.assert_allclose(results.attrs["foundation_fit_positions"], [0.0, 0.75, 1.5])
+    errors = np.atleast_1d(results.attrs["foundation_fit_errors"])
+    assert errors.size == 3 and results.attrs["foundation_fitting_error"] == errors.max()
+    assert (results.attrs["foundation_fit_frequency_min"],
+            results.attrs["foundation_fit_frequency_max"]) == (1.0, 100.0)
+    assert any(w.startswith("the lumped foundation follows the 2.5D rail receptances")
+               and f"{errors.max():.1%}" in w for w in warnings)
 
 
 @pytest.mark.slow

@@ -4,7 +4,8 @@ Steps (DESIGN.md section 1):
 
 1. ``models``       the kernel objects of the scenario (SI, frozen);
 2. ``foundation``   the lumped foundation of the time-domain track: given, or fitted to the 2.5D
-                    receptance of the site (cached on disk);
+                    rail receptances of the site at the load and the next two supports (cached
+                    on disk; the fit's values and errors go into the results' attributes);
 3. ``forces``       vehicle/track interaction over the defect: wheel/rail forces F_i(t)
                     (:func:`railvib.dynamics.simulate`);
 4. ``mobilities``   2.5D track/soil transfer mobilities from the defect to the receivers

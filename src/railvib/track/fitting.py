@@ -95,8 +95,10 @@ FIT_FREQUENCIES = np.geomspace(1.0, 100.0, 21)
 
 FIT_SUPPORTS = 3
 """Targets at the driving point and the next FIT_SUPPORTS − 1 supports (y = 0, d, 2d). At 3d the
-2.5D receptance is a few per cent of the driving point on the preset sites, as large as the
-difference of discrete and smeared supports, so it is not a target."""
+2.5D receptance is 4–16 % of the driving point on the preset sites, and the nearest-neighbour
+chain cannot carry the soil's longer reach: with the static receptances at 0, d and 2d fitted,
+3d is missed by 20 % (tram track, Brussels), so a fourth target would only trade the others'
+accuracy for it."""
 
 COUPLING_EVIDENCE = 1e-2
 """Smallest decrease of the RMS misfit √(Σ_j ε_j²) that the coupling must bring, against the fit
@@ -114,7 +116,7 @@ MAX_COUPLING_RATIO = 4.0
 """Largest k_c/k_f and d_c/d_f of the fit. The coupled masses alone carry a static load to the
 n-th neighbour as e^{-αn}, cosh α = 1 + k_f/(2k_c): at k_c = 4 k_f, α = 0.49, 2 % after 8
 sleepers (6 m at 0.75 m, the track the time-domain passage keeps beyond its outer wheels,
-:data:`railvib.dynamics.simulate.TRACK_MARGIN`) and 6e-5 at the ends of the fitting track.
+:data:`railvib.dynamics.simulate.TRACK_MARGIN`) and 5e-5 at the ends of the fitting track.
 A stiffer chain fits the layered sites' targets better only through the free ends of the finite
 track (a fit to 40 bays without the bound changed by 15 % on 160 bays), a foundation the
 time-domain track, with its shorter margin, would not reproduce."""

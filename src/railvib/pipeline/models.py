@@ -16,7 +16,7 @@ from railvib.scenario.defects import defect_location
 if TYPE_CHECKING:
     from railvib.soil import SoilProfile
     from railvib.track import Foundation
-    from railvib.track_soil import BallastedTrack, SlabTrack
+    from railvib.track_soil import BallastedTrack, FloatingSlabTrack, SlabTrack
     from railvib.vehicle import Vehicle
 
 
@@ -25,7 +25,7 @@ class Models:
     """The kernel objects of a scenario: what every later step takes."""
 
     soil: SoilProfile
-    track: BallastedTrack | SlabTrack
+    track: BallastedTrack | SlabTrack | FloatingSlabTrack
     vehicle: Vehicle
     defects: list
     """The defects (:mod:`railvib.contact`), in the scenario's order."""
@@ -41,6 +41,7 @@ def build_models(scenario: Scenario, *, base_directory: str | Path | None = None
     """The kernel objects of `scenario`; physics errors found here are :class:`InputError`."""
     from railvib import contact, dynamics
     from railvib.track import Foundation
+    from railvib.vehicle.service_speed import check_speed
 
     soil = scenario.soil.to_model()
     track = scenario.track.to_model()
@@ -55,6 +56,7 @@ def build_models(scenario: Scenario, *, base_directory: str | Path | None = None
     if scenario.track.foundation is not None:
         foundation = Foundation(**scenario.track.foundation.model_dump(), source="given")
     analysis = scenario.analysis
+    check_speed(analysis.speed, vehicle.layout)     # an error far above the service speed
     if analysis.time_step is not None:
         limit = dynamics.maximum_time_step(vehicle, track, defects, analysis.speed)
         if analysis.time_step > limit:

@@ -51,7 +51,9 @@ targets' own accuracy (about 2e-2, their interface mesh); otherwise the targets 
 and the foundation has none. Of a kept coupling, a value whose removal changes every target by
 less than :data:`COUPLING_EFFECT` (a value at its lower bound) is set to 0. On the ballasted
 presets the coupling is kept on both soil presets (tests/track, and the table of the
-validation check ``consistency.foundation_fit``). Without coupling the track matrix has half
+validation check ``consistency.foundation_fit``), except on those with under-sleeper pads or
+a ballast mat, which the 2.5D model has and the time-domain track does not model yet: the
+fit folds them into the foundation (ε 4–17 % at 0 and d) and finds no evidence of a coupling. Without coupling the track matrix has half
 its bandwidth, and the time loop runs on the band solve (:mod:`railvib._linalg.band`).
 
 Accuracy reached

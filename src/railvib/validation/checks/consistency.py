@@ -53,10 +53,21 @@ def fitted_sites():
         except (NotImplementedStepError, InputError):   # a type the time domain refuses (yet)
             not_built.append(track_name)
             continue
+        if not time_domain_models(track):
+            not_built.append(track_name)
+            continue
         for soil_name in preset_names("soil"):
             soil = soil_preset(soil_name)
             sites.append((track_name, soil_name, track, soil, site_foundation(track, soil)))
     return sites, not_built
+
+
+def time_domain_models(track) -> bool:
+    """Whether the one-rail time-domain track models every element of `track`: not yet its
+    under-sleeper pads or ballast mat, which the 2.5D model has (a fit would fold them into the
+    foundation, and the comparison would test that, not the foundation)."""
+    return (getattr(track, "under_sleeper_pad_stiffness", 0.0) == 0.0
+            and getattr(track, "ballast_mat_stiffness", 0.0) == 0.0)
 
 
 def uncoupled(foundation):
@@ -139,7 +150,8 @@ def foundation_fit() -> CheckResult:
         f"({COUPLING_EVIDENCE:g}), the evidence that keeps the coupling in the fit. Errors "
         "reached (y = 0, d, 2d): "
         + "; ".join(table) + "."
-        + (f" Not fitted (the time domain does not build them yet): {', '.join(not_built)}."
+        + (f" Not compared (the time-domain track does not build them, or not their "
+           f"under-sleeper pads or ballast mat, yet): {', '.join(not_built)}."
            if not_built else ""))
 
 

@@ -69,11 +69,11 @@ LOADS = {"both": "both_rails", "one": "one_rail"}
 SIDES = {1: "defect rail", -1: "other rail", 0: "centre line"}
 """The side of the track of a receiver at x > 0, x < 0 and x = 0 (defects on one rail)."""
 
-FOUNDATION_FIT_LOAD = "both_rails"
-"""The load case the foundation of rail A's track is fitted under when a defect is on one rail:
-today the symmetric one, as for every track (:func:`rail_foundations`: the one-rail fit of
-:func:`railvib.pipeline.site_foundation` is not there yet); the forces carry it as the attribute
-``foundation_load`` and the run warns while it is not ``one_rail``."""
+FOUNDATION_FIT_LOAD = "one_rail"
+"""The load case the foundation of rail A's track is fitted under when a defect is on one rail
+(:func:`rail_foundations`): the loaded rail's receptance under a one-rail load
+(:func:`railvib.pipeline.site_foundation` with ``load="one_rail"``); the forces carry it as the
+attribute ``foundation_load``."""
 
 OTHER_RAIL_FORCE = "dynamic_force_other_rail"
 """The forces variable of rail B's simulation (mixed defects only)."""
@@ -127,11 +127,8 @@ def rail_foundations(models) -> dict:
             out[load] = track_foundation(models)
             continue
         OneRailTrack.from_track(models.track)     # the refusal of a track not built yet
-        # THE LOAD CASE OF THE FOUNDATION FIT, chosen here and nowhere else. site_foundation
-        # fits under a load on both rails until it takes a `load=` argument; then pass
-        # load="one_rail" here (the fit to the loaded rail's receptance under a one-rail load),
-        # set FOUNDATION_FIT_LOAD to "one_rail" and the run stops warning about it.
-        out[load] = site_foundation(models.track, models.soil)
+        # the load case of the foundation fit, chosen here and nowhere else
+        out[load] = site_foundation(models.track, models.soil, load=FOUNDATION_FIT_LOAD)
     return out
 
 

@@ -273,34 +273,48 @@ def moving_runs(tmp_path_factory):
 
 @pytest.mark.slow
 def test_moving_source_axle_loads_stay_on_both_rails_and_the_dynamic_part_on_one(moving_runs):
-    """The quasi-static part of a one-rail defect's run is the both-rails run's, bit for bit
-    (the same static loads over the same symmetric mobility), and mirror-symmetric; the
-    dynamic part is the forces moving over the one-rail (k_y, f) mobility (round-off, 1e-12 of
-    the largest velocity), whose mirror pair adds up to the both-rails dynamic part, to
-    round-off too (the wavenumber grid is fixed, not adaptive: measured 4e-16)."""
+    """The quasi-static part of a one-rail defect's run is its static axle loads moving over the
+    symmetric (both rails) (k_y, f) mobility, and mirror-symmetric; the dynamic part is the
+    forces moving over the one-rail mobility, whose mirror pair adds up to the same forces over
+    the symmetric mobility (round-off, 1e-12 of the largest velocity: the wavenumber grid is
+    fixed, not adaptive, measured 4e-16).
+
+    The one-rail run's track is fitted under a one-rail load (pipeline.rails), the both-rails
+    run's under both rails: the articulated tram is statically indeterminate, so its static
+    wheel loads differ slightly between the two tracks (below a per cent, checked), and so do
+    the two runs' quasi-static parts; each is compared with its own loads."""
     from railvib.propagation import full_wavenumber_grid, receiver_velocity_moving
 
     scenario, one = moving_runs["one"]
     _, both = moving_runs["both"]
-    np.testing.assert_array_equal(one["velocity_quasi_static"].values,
-                                  both["velocity_quasi_static"].values)
-    quasi_static = one["velocity_quasi_static"].sel(component="z").values
-    np.testing.assert_allclose(quasi_static[1], quasi_static[0], rtol=0,
-                               atol=1e-9 * np.abs(quasi_static).max())
-
     models = pipeline.build_models(scenario)
-    table = pipeline.compute_wavenumber_mobilities(scenario, models, load="one_rail")
-    assert table.attrs["load"] == "one_rail"
-    full, wavenumber = full_wavenumber_grid(table["mobility_wavenumber"].values,
-                                            table["wavenumber"].values)
+    tables = {load: pipeline.compute_wavenumber_mobilities(scenario, models, load=load)
+              for load in ("both_rails", "one_rail")}
+    assert tables["one_rail"].attrs["load"] == "one_rail"
     force, step = output_forces(scenario, one)
-    expected = receiver_velocity_moving(
-        force, step, full, wavenumber, table["frequency"].values, speed=scenario.analysis.speed,
-        wheel_position=one["wheel_start"].values, receiver_position=[0.0, 0.0],
-        period_length=float(table.attrs["moving_period_length"])).dynamic
-    dynamic = one["velocity_dynamic"].values
-    np.testing.assert_allclose(dynamic, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
 
+    def moving(load, static_load=None):
+        table = tables[load]
+        full, wavenumber = full_wavenumber_grid(table["mobility_wavenumber"].values,
+                                                table["wavenumber"].values)
+        return receiver_velocity_moving(
+            force, step, full, wavenumber, table["frequency"].values,
+            speed=scenario.analysis.speed, wheel_position=one["wheel_start"].values,
+            receiver_position=[0.0, 0.0], static_load=static_load,
+            period_length=float(table.attrs["moving_period_length"]))
+
+    loads = one["static_wheel_load"].values
+    relative = np.abs(loads - both["static_wheel_load"].values).max() / loads.max()
+    assert 0 <= relative < 1e-2, relative
+    quasi_static = one["velocity_quasi_static"].values
+    expected = moving("both_rails", loads).quasi_static
+    np.testing.assert_allclose(quasi_static, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+    z = one["velocity_quasi_static"].sel(component="z").values
+    np.testing.assert_allclose(z[1], z[0], rtol=0, atol=1e-9 * np.abs(z).max())
+
+    dynamic = one["velocity_dynamic"].values
+    expected = moving("one_rail").dynamic
+    np.testing.assert_allclose(dynamic, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
     rebuilt = dynamic[0] + MIRROR * dynamic[1]
-    target = both["velocity_dynamic"].values[0]
+    target = moving("both_rails").dynamic[0]
     np.testing.assert_allclose(rebuilt, target, rtol=0, atol=1e-12 * np.abs(target).max())

@@ -18,19 +18,24 @@ def validate(scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML)
     """Check a scenario file: schema, presets and cross-field physics checks."""
     from railvib.pipeline import build_models
     from railvib.scenario import load_scenario
+    from railvib.vehicle.service_speed import check_speed
 
     model = load_scenario(scenario)
-    build_models(model, base_directory=scenario.parent)
+    models = build_models(model, base_directory=scenario.parent)
     table = Table(title=f"{scenario}: valid", show_header=False, title_justify="left")
     table.add_row("title", model.title)
     table.add_row("vehicle", f"{model.vehicle.preset or model.vehicle.file} ({model.vehicle.loading})")
     table.add_row("track", f"{model.track.preset or model.track.type}")
     table.add_row("soil", f"{model.soil.preset or 'layers'}: {len(model.soil.layers)} layers "
                           f"(last = halfspace)")
-    table.add_row("defect", ", ".join(d.type for d in model.defect))
+    table.add_row("defect", ", ".join(_defect_words(d, model.analysis.rails)
+                                      for d in model.defect))
     table.add_row("receivers", ", ".join(r.label for r in model.receivers))
     table.add_row("speed", f"{model.analysis.speed:g} m/s = {model.analysis.speed_kmh:.1f} km/h")
     out.print(table)
+    above = check_speed(model.analysis.speed, models.vehicle.layout)
+    if above is not None:
+        out.print(f"warning: {above}", style="yellow", markup=False, highlight=False)
 
 
 @handle_errors
@@ -110,3 +115,11 @@ def schema(
     else:
         write_text_atomic(output, text + "\n")
         out.print(f"wrote {output}")
+
+
+def _defect_words(defect, default_rails) -> str:
+    """A defect's type, and its rail where it is on one only."""
+    from railvib.scenario.defects import defect_rails
+
+    one = defect_rails(defect, default_rails) == "one"
+    return f"{defect.type} (one rail, x = +gauge/2)" if one else defect.type

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 from railvib.errors import InputError
 from railvib.scenario import Scenario
-from railvib.scenario.defects import defect_location
+from railvib.scenario.defects import defect_location, defect_rails
 
 if TYPE_CHECKING:
     from railvib.soil import SoilProfile
@@ -35,12 +35,17 @@ class Models:
     """y [m] of the first located defect, where the fixed source acts."""
     notes: list[str] = field(default_factory=list)
     """What the model set-up had to decide, for the run's warnings."""
+    rails: list[str] = field(default_factory=list)
+    """Which rails each defect is on, ``"both"`` or ``"one"`` (the rail at x = +gauge/2), in
+    the order of `defects`; empty: every defect on both rails
+    (:mod:`railvib.pipeline.rails`)."""
 
 
 def build_models(scenario: Scenario, *, base_directory: str | Path | None = None) -> Models:
     """The kernel objects of `scenario`; physics errors found here are :class:`InputError`."""
     from railvib import contact, dynamics
     from railvib.track import Foundation
+    from railvib.vehicle.service_speed import check_speed
 
     soil = scenario.soil.to_model()
     track = scenario.track.to_model()
@@ -55,6 +60,7 @@ def build_models(scenario: Scenario, *, base_directory: str | Path | None = None
     if scenario.track.foundation is not None:
         foundation = Foundation(**scenario.track.foundation.model_dump(), source="given")
     analysis = scenario.analysis
+    check_speed(analysis.speed, vehicle.layout)     # an error far above the service speed
     if analysis.time_step is not None:
         limit = dynamics.maximum_time_step(vehicle, track, defects, analysis.speed)
         if analysis.time_step > limit:
@@ -68,4 +74,4 @@ def build_models(scenario: Scenario, *, base_directory: str | Path | None = None
         notes.append(f"fixed source: all wheel forces act at the first defect, y = {located[0]:g} m")
     return Models(soil=soil, track=track, vehicle=vehicle, defects=defects,
                   foundation=foundation, source_position=located[0] if located else 0.0,
-                  notes=notes)
+                  notes=notes, rails=[defect_rails(d, analysis.rails) for d in scenario.defect])

@@ -44,6 +44,7 @@ def build_report(dataset: xr.Dataset, directory: str | Path, *, figures: bool = 
              f"conventions: {html.escape(dataset.attrs.get('railvib_conventions', ''))}</p>"]
     if scenario.get("description"):
         parts.append(f"<p>{html.escape(scenario['description'])}</p>")
+    parts.append(_rails(dataset))
     parts.append(_warnings(dataset))
     parts.append(_indicator_table(dataset))
     parts.append("<h2>Variables</h2>" + _variable_table(dataset))
@@ -99,6 +100,24 @@ STANDARDS = {
 """The standard behind each indicator of the summary, as the report's legend states it."""
 
 
+RAILS_TEXT = {
+    "one": "Every defect is on one rail, the one at x = +gauge/2: receivers at x > 0 are on the "
+           "defect rail's side (column side), and the wheel forces drive the mobility of a unit "
+           "force on that rail (mobility_one_rail).",
+    "mixed": "Some defects are on one rail (x = +gauge/2), the others on both: receivers at "
+             "x > 0 are on the defect rail's side (column side); the forces both rails share "
+             "drive the mobility of a unit force on each rail (mobility), what the one-rail "
+             "defects add drives that of a unit force on the rail at x = +gauge/2 "
+             "(mobility_one_rail).",
+}
+"""The report's sentence on the rails the defects are on (none when every one is on both)."""
+
+
+def _rails(dataset: xr.Dataset) -> str:
+    text = RAILS_TEXT.get(str(dataset.attrs.get("rails", "both")))
+    return f"<p class='rails'>{html.escape(text)}</p>" if text else ""
+
+
 def _warnings(dataset: xr.Dataset) -> str:
     warnings = json.loads(dataset.attrs.get("warnings", "[]") or "[]")
     if not warnings:
@@ -130,7 +149,18 @@ def _indicator_table(dataset: xr.Dataset) -> str:
         f"<td>{v:.4g}</td>" if isinstance(v, float) else f"<td>{html.escape(str(v))}</td>"
         for v in row.values()) + "</tr>" for row in rows)
     return (f"<h2>Indicators</h2><table><tr>{header}</tr>{body}</table>"
-            + _standards_table(dataset))
+            + _symmetry_note(dataset) + _standards_table(dataset))
+
+
+def _symmetry_note(dataset: xr.Dataset) -> str:
+    from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
+
+    if FLAG not in dataset or not dataset[FLAG].values.any():
+        return ""
+    return (f"<p>{ZERO_BY_SYMMETRY}: the component vanishes exactly on a plane of symmetry of "
+            "the track and the load (along the track on the plane of the fixed source, "
+            "transverse on the track axis under both rails); it is written as 0 in results.nc, "
+            "its levels in dB as NaN (variable zero_by_symmetry).</p>")
 
 
 def _variable_table(dataset: xr.Dataset) -> str:

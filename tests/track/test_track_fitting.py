@@ -24,6 +24,7 @@ from railvib.track import (
 )
 from railvib.track.fitting import COUPLING_EVIDENCE, FIT_FREQUENCIES
 from railvib.track.support import lysmer_foundation
+from railvib.track_soil import BallastedTrack
 from railvib.validation.checks.consistency import time_domain_models
 
 TRACK = track_preset("ballasted_tram_54e1")
@@ -152,6 +153,9 @@ def _fitted_or_skip(track_name, soil_name, load="both_rails"):
         pytest.skip(f"{track_name}: {error}")
     except InputError as error:            # the floating slab: refused by type until it is built
         pytest.skip(f"{track_name}: {error}")
+    if not isinstance(track, BallastedTrack):
+        pytest.skip(f"{track_name}: a slab spreads a support's load to its neighbours itself; "
+                    "the coupling claims here are the ballasted track's")
     if not time_domain_models(track):
         pytest.skip(f"{track_name}: the time-domain track does not model its under-sleeper pads "
                     "or ballast mat yet (the 2.5D model does)")

@@ -373,17 +373,20 @@ def elements_per_bay(track: OneRailTrack, *, maximum_frequency: float,
     return max(1, math.ceil(elements_per_wavelength * track.support_spacing / wavelength))
 
 
-def slab_decay_length(track: OneRailTrack, foundation: Foundation) -> float:
+def slab_decay_length(track: OneRailTrack, foundation: Foundation | None = None) -> float:
     """The longest static decay length 1/β [m] of the slab beams of `track` (0 without one):
     each slab as a beam on everything below it in series to the fixed base, per metre,
-    :math:`\\beta = (\\bar k/(4 EI))^{1/4}` (a softer bed than the true one, so a longer
-    length). A floating slab on a soft mat decays over metres, far slower than the rail."""
-    d, k_foundation = track.support_spacing, 0.5 * foundation.stiffness
+    :math:`\beta = (\bar k/(4 EI))^{1/4}` (a softer bed than the true one, so a longer
+    length). A floating slab on a soft mat decays over metres, far slower than the rail.
+    `foundation` None: the bed without the foundation (the resilient layer under a floating
+    slab; a slab on the foundation itself then has no bound and counts 0)."""
+    d = track.support_spacing
+    below_slab = [track.resilient_stiffness] if track.kind == "floating_slab" else []
+    if foundation is not None:
+        below_slab.append(0.5 * foundation.stiffness)
     beds = []
-    if track.slab is not None:
-        below = [k_foundation] + ([track.resilient_stiffness] if track.kind == "floating_slab"
-                                  else [])
-        beds.append((track.slab, 1.0 / sum(1.0 / k for k in below) / d))
-    if track.base_slab is not None:
-        beds.append((track.base_slab, k_foundation / d))
+    if track.slab is not None and below_slab:
+        beds.append((track.slab, 1.0 / sum(1.0 / k for k in below_slab) / d))
+    if track.base_slab is not None and foundation is not None:
+        beds.append((track.base_slab, 0.5 * foundation.stiffness / d))
     return max(((4 * beam.bending_stiffness / bed) ** 0.25 for beam, bed in beds), default=0.0)

@@ -125,13 +125,13 @@ track (a fit to 40 bays without the bound changed by 15 % on 160 bays), a founda
 time-domain track, with its shorter margin, would not reproduce."""
 
 FIT_BAYS = 40
-"""Sleeper bays of the finite track used for the lumped receptance (±15 m at 0.75 m); more in
-:func:`lumped_receptance` on slab track, whose slab decays slower (:data:`SLAB_DECAY_LENGTHS`
-on either side)."""
+"""Sleeper bays of the finite track used for the lumped receptance (±15 m at 0.75 m); more
+under a floating slab, which decays slower on its mat (:data:`SLAB_DECAY_LENGTHS` on either
+side, :class:`LumpedTrack`)."""
 
 SLAB_DECAY_LENGTHS = 8.0
 """Static decay lengths of the slowest slab (:func:`railvib.track.assembly.slab_decay_length`)
-on either side of the load of :func:`lumped_receptance`."""
+on its resilient layer, on either side of the load of a :class:`LumpedTrack`."""
 
 _NAMES = ("mass", "stiffness", "damping", "coupling_stiffness", "coupling_damping")
 _SPAN = 5.0
@@ -190,6 +190,8 @@ class LumpedTrack:
                  elements_per_bay: int = 2):
         one_rail = OneRailTrack.from_track(track)
         d = one_rail.sleeper_spacing
+        # a floating slab decays over metres on its mat: SLAB_DECAY_LENGTHS on either side
+        n_bay = max(n_bay, 2 * math.ceil(SLAB_DECAY_LENGTHS * slab_decay_length(one_rail) / d))
         y = None if positions is None else np.atleast_1d(np.asarray(positions, dtype=float))
         if y is not None and np.any(np.abs(y) > 0.5 * n_bay * d):
             raise ValueError(f"positions beyond the finite track (±{0.5 * n_bay * d:g} m)")
@@ -275,12 +277,8 @@ def lumped_receptance(track, foundation: Foundation, frequency, *, positions=Non
     at `frequency` [Hz] (module docstring): at the load, shape (n_frequency,), or, with
     `positions` [m] (distances along the rail from the load, within ±n_bay d/2), at each
     position, shape (n_position, n_frequency). `track` of any type
-    (:meth:`railvib.track.OneRailTrack.from_track`); on slab track the finite track has at
-    least :data:`SLAB_DECAY_LENGTHS` static decay lengths of its slowest slab on either side."""
-    one_rail = OneRailTrack.from_track(track)
-    n_bay = max(n_bay, 2 * math.ceil(SLAB_DECAY_LENGTHS * slab_decay_length(one_rail, foundation)
-                                     / one_rail.support_spacing))
-    return LumpedTrack(one_rail, frequency, positions, n_bay=n_bay,
+    (:meth:`railvib.track.OneRailTrack.from_track`)."""
+    return LumpedTrack(track, frequency, positions, n_bay=n_bay,
                        elements_per_bay=elements_per_bay).receptance(foundation)
 
 

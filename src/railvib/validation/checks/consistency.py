@@ -44,6 +44,7 @@ def fitted_sites():
     from railvib.pipeline import site_foundation
     from railvib.scenario import preset_names, soil_preset, track_preset
     from railvib.track import OneRailTrack
+    from railvib.track_soil import BallastedTrack
 
     sites, not_built = [], []
     for track_name in preset_names("track"):
@@ -53,8 +54,8 @@ def fitted_sites():
         except (NotImplementedStepError, InputError):   # a type the time domain refuses (yet)
             not_built.append(track_name)
             continue
-        if not time_domain_models(track):
-            not_built.append(track_name)
+        if not time_domain_models(track) or not isinstance(track, BallastedTrack):
+            not_built.append(track_name)       # slab track: its claims are not the ones below
             continue
         for soil_name in preset_names("soil"):
             soil = soil_preset(soil_name)
@@ -150,8 +151,10 @@ def foundation_fit() -> CheckResult:
         f"({COUPLING_EVIDENCE:g}), the evidence that keeps the coupling in the fit. Errors "
         "reached (y = 0, d, 2d): "
         + "; ".join(table) + "."
-        + (f" Not compared (the time-domain track does not build them, or not their "
-           f"under-sleeper pads or ballast mat, yet): {', '.join(not_built)}."
+        + (f" Not compared (slab tracks, whose slab spreads a support's load to its "
+           f"neighbours itself, so the claims on the coupling above are not theirs; and the "
+           f"presets with under-sleeper pads or a ballast mat, not yet compared): "
+           f"{', '.join(not_built)}."
            if not_built else ""))
 
 

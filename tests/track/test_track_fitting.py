@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from test_track_static import exact_deflection
 
-from railvib.errors import InputError, NotImplementedStepError
+from railvib.errors import InputError
 from railvib.pipeline import site_foundation
 from railvib.scenario import preset_names, soil_preset, track_preset
 from railvib.track import (
@@ -25,7 +25,6 @@ from railvib.track import (
 from railvib.track.fitting import COUPLING_EVIDENCE, FIT_FREQUENCIES
 from railvib.track.support import lysmer_foundation
 from railvib.track_soil import BallastedTrack
-from railvib.validation.checks.consistency import time_domain_models
 
 TRACK = track_preset("ballasted_tram_54e1")
 HALFSPACE = soil_preset("homogeneous_halfspace")
@@ -145,22 +144,16 @@ def test_a_weak_coupling_the_targets_see_is_kept():
     assert fit.coupling_stiffness == pytest.approx(5e7, rel=1e-6, abs=0)
 
 
-def _fitted_or_skip(track_name, soil_name, load="both_rails"):
-    track = track_preset(track_name)
-    try:
-        OneRailTrack.from_track(track)
-    except NotImplementedStepError as error:
-        pytest.skip(f"{track_name}: {error}")
-    except InputError as error:            # the floating slab: refused by type until it is built
-        pytest.skip(f"{track_name}: {error}")
-    if not isinstance(track, BallastedTrack):
-        pytest.skip(f"{track_name}: a slab spreads a support's load to its neighbours itself; "
-                    "the coupling claims here are the ballasted track's")
-    if not time_domain_models(track):
-        pytest.skip(f"{track_name}: the time-domain track does not model its under-sleeper pads "
-                    "or ballast mat yet (the 2.5D model does)")
-    soil = soil_preset(soil_name)
+def _fitted(track_name, soil_name, load="both_rails"):
+    track, soil = track_preset(track_name), soil_preset(soil_name)
     return track, soil, site_foundation(track, soil, load=load)
+
+
+def _plain_ballasted(track) -> bool:
+    """A ballasted track without under-sleeper pads or a ballast mat: the track the coupled
+    lumped foundation of Kouroussis et al. (2011) was made for."""
+    return (isinstance(track, BallastedTrack) and not track.has_under_sleeper_pad
+            and not track.has_ballast_mat)
 
 
 SITES = [(t, s) for t in preset_names("track") for s in preset_names("soil")]
@@ -170,24 +163,37 @@ SITES = [(t, s) for t in preset_names("track") for s in preset_names("soil")]
 @pytest.mark.parametrize(("track_name", "soil_name"), SITES)
 def test_the_coupling_fitted_to_each_preset_site_carries_load_to_the_neighbours(track_name,
                                                                                 soil_name):
+    """Every preset site: the fit reports the errors of its receptances. The plain ballasted
+    tracks keep a coupling, and breaking it is measurably worse on the transfer targets; with
+    under-sleeper pads or a mat the pads and the mat carry the sleeper's load in series and the
+    fit may find no evidence of a coupling (measured on the Brussels soil); a slab spreads a
+    support's load itself. On the halfspace every ballasted track's fit is within 5 % at the
+    load and at the next support."""
     from railvib.track_soil import track_receptance
 
-    track, soil, fit = _fitted_or_skip(track_name, soil_name)
-    assert fit.coupling_stiffness > 0 and fit.source == "fitted"
+    track, soil, fit = _fitted(track_name, soil_name)
+    assert fit.source == "fitted"
     target = track_receptance(track, soil, FIT_FREQUENCIES, positions=fit.positions)
     kept = target_errors(lumped_receptance(track, fit, FIT_FREQUENCIES, positions=fit.positions),
                          target)
     # the errors it reports are the errors of its receptances (the same computation: 1e-9)
     np.testing.assert_allclose(kept, fit.target_errors, rtol=1e-9, atol=0)
-    # a deliberately broken coupling (k_c = d_c = 0, the rest as fitted) is measurably worse on
-    # the transfer targets: the second support's error grows by more than the targets' accuracy
-    broken = Foundation(mass=fit.mass, stiffness=fit.stiffness, damping=fit.damping)
-    worse = target_errors(lumped_receptance(track, broken, FIT_FREQUENCIES,
-                                            positions=fit.positions), target)
-    assert worse[2] > kept[2] + COUPLING_EVIDENCE
-    if soil_name == "homogeneous_halfspace":
+    if _plain_ballasted(track):
+        assert fit.coupling_stiffness > 0
+    if fit.coupling_stiffness > 0:
+        # a deliberately broken coupling (k_c = d_c = 0, the rest as fitted) is measurably
+        # worse: the RMS misfit √(Σ ε_j²) of the targets grows by more than their accuracy (the rule
+        # that keeps a coupling, which refits without it), and on the plain ballasted track the
+        # second support's error alone does
+        broken = Foundation(mass=fit.mass, stiffness=fit.stiffness, damping=fit.damping)
+        worse = target_errors(lumped_receptance(track, broken, FIT_FREQUENCIES,
+                                                positions=fit.positions), target)
+        assert np.sqrt(np.sum(worse**2)) > np.sqrt(np.sum(kept**2)) + COUPLING_EVIDENCE
+        if _plain_ballasted(track):
+            assert worse[2] > kept[2] + COUPLING_EVIDENCE
+    if soil_name == "homogeneous_halfspace" and isinstance(track, BallastedTrack):
         # the coupled lumped foundation follows a halfspace within a few per cent (Kouroussis
-        # et al. 2011): 3.5 % and 4.3 % at 0 and d were measured, 5 % is the claim tested
+        # et al. 2011): 1.1-3.5 % and 1.2-4.3 % at 0 and d were measured, 5 % is the claim
         assert max(fit.target_errors[:2]) < 0.05
 
 

@@ -42,7 +42,7 @@ LOADS = ("both_rails", "one_rail")
 def track_foundation(models: Models) -> Foundation:
     """The foundation of the time-domain track: the scenario's, or the one fitted to the site
     (module docstring)."""
-    OneRailTrack.from_track(models.track)     # refuses, before a fit, a track not built yet
+    OneRailTrack.from_track(models.track)     # a track the time domain cannot build: before a fit
     if models.foundation is not None:
         return models.foundation
     return site_foundation(models.track, models.soil)
@@ -51,7 +51,8 @@ def track_foundation(models: Models) -> Foundation:
 def site_foundation(track, soil, *, frequency=FIT_FREQUENCIES, load: str = "both_rails",
                     cache=None) -> FittedFoundation:
     """The foundation fitted to the 2.5D receptances of `track` (a
-    :class:`railvib.track_soil.BallastedTrack`) on `soil` (a :class:`railvib.soil.SoilProfile`)
+    :class:`railvib.track_soil.BallastedTrack`, :class:`~railvib.track_soil.SlabTrack` or
+    :class:`~railvib.track_soil.FloatingSlabTrack`) on `soil` (a :class:`railvib.soil.SoilProfile`)
     at `frequency` [Hz], at the load and at the neighbouring supports
     (:func:`railvib.track.fit_positions`), through the cache (`cache`: a
     :class:`railvib.cache.Cache`, default the user cache).
@@ -62,7 +63,7 @@ def site_foundation(track, soil, *, frequency=FIT_FREQUENCIES, load: str = "both
     if load not in LOADS:
         raise InputError("load", load, "one of: " + ", ".join(LOADS))
     frequency = np.asarray(frequency, dtype=float)
-    positions = fit_positions(track)       # refuses a track the time domain does not build
+    positions = fit_positions(track)       # refuses a track the time domain cannot build
 
     def fit() -> xr.Dataset:
         from railvib.track_soil import track_receptance

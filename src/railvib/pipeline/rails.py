@@ -126,7 +126,7 @@ def rail_foundations(models) -> dict:
         if load == "both_rails" or models.foundation is not None:
             out[load] = track_foundation(models)
             continue
-        OneRailTrack.from_track(models.track)     # the refusal of a track not built yet
+        OneRailTrack.from_track(models.track)     # a track the time domain cannot build
         # the load case of the foundation fit, chosen here and nowhere else
         out[load] = site_foundation(models.track, models.soil, load=FOUNDATION_FIT_LOAD)
     return out

@@ -49,11 +49,11 @@ The coupling is kept if the fit without it (k_c = d_c = 0, m_f, k_f, d_f fitted 
 RMS misfit √(Σ_j ε_j²) larger by more than :data:`COUPLING_EVIDENCE`, the order of the 2.5D
 targets' own accuracy (about 2e-2, their interface mesh); otherwise the targets cannot see it
 and the foundation has none. Of a kept coupling, a value whose removal changes every target by
-less than :data:`COUPLING_EFFECT` (a value at its lower bound) is set to 0. On the ballasted
-presets the coupling is kept on both soil presets (tests/track, and the table of the
-validation check ``consistency.foundation_fit``), except on those with under-sleeper pads or
-a ballast mat, which the 2.5D model has and the time-domain track does not model yet: the
-fit folds them into the foundation (ε 4–17 % at 0 and d) and finds no evidence of a coupling.
+less than :data:`COUPLING_EFFECT` (a value at its lower bound) is set to 0. On the plain
+ballasted presets the coupling is kept on both soil presets (tests/track, and the table of
+the validation check ``consistency.foundation_fit``); with under-sleeper pads or a ballast mat,
+whose elastic layers carry a sleeper's load in series, and under a slab, which spreads it
+itself, the fit often finds no evidence of one (measured per preset in that table).
 Without coupling the track matrix has half its bandwidth, and the time loop runs on the band
 solve (:mod:`railvib._linalg.band`).
 

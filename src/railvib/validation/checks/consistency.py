@@ -38,37 +38,25 @@ def _default_site():
 
 def fitted_sites():
     """``(track name, soil name, track, soil, foundation)`` for every track preset the time
-    domain builds on every soil preset, the foundation as the pipeline fits it, and the names
-    of the track presets it does not build yet."""
+    domain builds on every soil preset, the foundation as the pipeline fits it (both rails
+    loaded), and the names of the track presets it does not build."""
     from railvib.errors import InputError, NotImplementedStepError
     from railvib.pipeline import site_foundation
     from railvib.scenario import preset_names, soil_preset, track_preset
     from railvib.track import OneRailTrack
-    from railvib.track_soil import BallastedTrack
 
     sites, not_built = [], []
     for track_name in preset_names("track"):
         track = track_preset(track_name)
         try:
             OneRailTrack.from_track(track)
-        except (NotImplementedStepError, InputError):   # a type the time domain refuses (yet)
+        except (NotImplementedStepError, InputError):   # a type the time domain refuses
             not_built.append(track_name)
-            continue
-        if not time_domain_models(track) or not isinstance(track, BallastedTrack):
-            not_built.append(track_name)       # slab track: its claims are not the ones below
             continue
         for soil_name in preset_names("soil"):
             soil = soil_preset(soil_name)
             sites.append((track_name, soil_name, track, soil, site_foundation(track, soil)))
     return sites, not_built
-
-
-def time_domain_models(track) -> bool:
-    """Whether the one-rail time-domain track models every element of `track`: not yet its
-    under-sleeper pads or ballast mat, which the 2.5D model has (a fit would fold them into the
-    foundation, and the comparison would test that, not the foundation)."""
-    return (getattr(track, "under_sleeper_pad_stiffness", 0.0) == 0.0
-            and getattr(track, "ballast_mat_stiffness", 0.0) == 0.0)
 
 
 def uncoupled(foundation):
@@ -83,7 +71,7 @@ def uncoupled(foundation):
 def foundation_fit() -> CheckResult:
     from railvib.track import FIT_FREQUENCIES, lumped_receptance, target_errors
     from railvib.track.fitting import COUPLING_EVIDENCE
-    from railvib.track_soil import track_receptance
+    from railvib.track_soil import BallastedTrack, track_receptance
 
     sites, not_built = fitted_sites()
     comparisons, table = [], []
@@ -98,16 +86,28 @@ def foundation_fit() -> CheckResult:
         for position, reported, error in zip(y, foundation.target_errors, errors, strict=True):
             comparisons.append(compare(f"{site}: ε at y = {position:.3g} m recomputed, against "
                                        "the fit's", reported, error, 1e-6))
-            if soil_name == "homogeneous_halfspace" and position < 1.5 * y[1]:
+            if (soil_name == "homogeneous_halfspace" and position < 1.5 * y[1]
+                    and isinstance(track, BallastedTrack)):
                 comparisons.append(Comparison(f"{site}: ε at y = {position:.3g} m", 0.0, error,
                                               error, HALFSPACE_ERROR))
-        comparisons.append(Comparison(
-            f"{site}: ε at y = {y[-1]:.3g} m with k_c = d_c = 0 (computed), against ε with the "
-            f"coupling + {COUPLING_EVIDENCE:g} (reference)", float(errors[-1] + COUPLING_EVIDENCE),
-            float(broken[-1]), float((errors[-1] + COUPLING_EVIDENCE) / broken[-1]), 1.0))
-        table.append(f"{site}: " + ", ".join(f"{e:.1%}" for e in errors)
-                     + f" (k_c = {foundation.coupling_stiffness:.3g} N/m; without it "
-                     + ", ".join(f"{e:.1%}" for e in broken) + ")")
+        plain = (isinstance(track, BallastedTrack) and not track.has_under_sleeper_pad
+                 and not track.has_ballast_mat)
+        if foundation.coupling_stiffness > 0 and plain:
+            comparisons.append(Comparison(
+                f"{site}: ε at y = {y[-1]:.3g} m with k_c = d_c = 0 (computed), against ε with "
+                f"the coupling + {COUPLING_EVIDENCE:g} (reference)",
+                float(errors[-1] + COUPLING_EVIDENCE), float(broken[-1]),
+                float((errors[-1] + COUPLING_EVIDENCE) / broken[-1]), 1.0))
+        elif foundation.coupling_stiffness > 0:
+            rms, rms_broken = float(np.sqrt(np.sum(errors**2))), float(np.sqrt(np.sum(broken**2)))
+            comparisons.append(Comparison(
+                f"{site}: RMS misfit √(Σ ε_j²) with k_c = d_c = 0 (computed), against the fit's "
+                f"+ {COUPLING_EVIDENCE:g} (reference)", rms + COUPLING_EVIDENCE, rms_broken,
+                (rms + COUPLING_EVIDENCE) / rms_broken, 1.0))
+        coupling = (f"k_c = {foundation.coupling_stiffness:.3g} N/m; without it "
+                    + ", ".join(f"{e:.1%}" for e in broken)
+                    if foundation.coupling_stiffness > 0 else "no coupling kept")
+        table.append(f"{site}: " + ", ".join(f"{e:.1%}" for e in errors) + f" ({coupling})")
 
     track, soil = _default_site()
     from railvib.pipeline import site_foundation
@@ -131,31 +131,29 @@ def foundation_fit() -> CheckResult:
         "consistency.foundation_fit", MODULE,
         "Lumped-foundation FE track against the 2.5D receptances it was fitted to",
         "The rail receptances, at the load and at the next two supports, of the one-rail FE "
-        "track on "
-        "the fitted coupled lumped foundation (Kouroussis et al. 2011, Soil Dyn. Earthq. Eng. "
-        "31) against the 2.5D track/soil receptances (both rails loaded), for every ballasted "
-        "track preset on every soil preset; ε_j = √(Σ|H_l − H_t|²/Σ|H_t|²) over the "
+        "track on the fitted coupled lumped foundation (Kouroussis et al. 2011, Soil Dyn. "
+        "Earthq. Eng. 31) against the 2.5D track/soil receptances (both rails loaded), for "
+        "every track preset on every soil preset; ε_j = √(Σ|H_l − H_t|²/Σ|H_t|²) over the "
         f"{FIT_FREQUENCIES.size} fitting frequencies {FIT_FREQUENCIES[0]:.0f}–"
         f"{FIT_FREQUENCIES[-1]:.0f} Hz, recomputed here from the two models.",
         tuple(comparisons), tuple(plots),
         "ε_j must be the numbers the fit reports (1e-6: the same receptances, recomputed). On "
-        f"the halfspace ε at the load and at the next support is bounded by "
-        f"{HALFSPACE_ERROR:.0%} (Kouroussis et al. report a few per cent); at the second "
-        "support the nearest-neighbour coupling does not reach it (7–10 %: even the static "
-        "basin misses 2d by about 4 % when 0 and d fit exactly, and the 2.5D transfer "
-        "receptance there dips to a tenth of the driving point near 35 Hz). On the layered "
-        "Brussels soil one mass–spring–damper per sleeper cannot follow the layer resonance "
-        "of the 3 m top layer (about 12 Hz), and the fit reaches more than 5 % at every "
-        "target: the run then warns with the numbers. Removing the fitted coupling must make "
-        "the second support's error worse by more than the targets' accuracy "
-        f"({COUPLING_EVIDENCE:g}), the evidence that keeps the coupling in the fit. Errors "
+        f"the halfspace ε of the ballasted tracks at the load and at the next support is "
+        f"bounded by {HALFSPACE_ERROR:.0%} (Kouroussis et al. report a few per cent for "
+        "ballasted track); at the second support the nearest-neighbour coupling does not "
+        "always reach it (even the static basin misses 2d by about 4 % when 0 and d fit "
+        "exactly). On the layered Brussels soil one mass–spring–damper per support cannot "
+        "follow the resonance of the 3 m top layer (about 12 Hz), and the fit of the plain "
+        "ballasted tracks reaches more than 5 %: the run then warns with the numbers. The slab "
+        "tracks have no bound here: their slab spreads a support's load itself, and the "
+        "floating slab's resonance (about 20 Hz) on a per-support foundation reaches 5–7 %; "
+        "these are reported, and warned about in a run, not claimed. Where a fit keeps a "
+        "coupling, removing it must make the RMS misfit √(Σ ε_j²) worse by more than the "
+        f"targets' accuracy ({COUPLING_EVIDENCE:g}), the evidence that keeps the coupling in "
+        "the fit; on the plain ballasted tracks the second support's error alone must. Errors "
         "reached (y = 0, d, 2d): "
         + "; ".join(table) + "."
-        + (f" Not compared (slab tracks, whose slab spreads a support's load to its "
-           f"neighbours itself, so the claims on the coupling above are not theirs; and the "
-           f"presets with under-sleeper pads or a ballast mat, not yet compared): "
-           f"{', '.join(not_built)}."
-           if not_built else ""))
+        + (f" Not built in the time domain: {', '.join(not_built)}." if not_built else ""))
 
 
 MOVING_RECEIVERS = ({"name": "2 m", "x": 2.725}, {"name": "8 m", "x": 8.725})

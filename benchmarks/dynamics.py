@@ -4,7 +4,9 @@ and of the whole call, degrees of freedom and Newton iterations per step. A last
 same passage from 20 m before the step, whose longer track has about 1,200 degrees of freedom
 (the size of the issue's target, 50,000 steps/s). Then one row per track type (a preset of each
 other section: under-sleeper pads, ballast mat, embedded, slab, floating slab), the same
-passage on the Lysmer foundation of the same soil: time steps per second of the loop."""
+passage on the Lysmer foundation of the same soil: time steps per second of the loop. A row
+with the foundation the default case runs on (fitted to the default site, with its coupling:
+the skyline solve, where the uncoupled Lysmer estimate runs on the band solve)."""
 
 from __future__ import annotations
 
@@ -47,7 +49,16 @@ def run() -> list[dict]:
     long = [passage(track_start=-LONG_RUN_IN) for _ in range(2)]
     n_long, size_long = describe(long[0])
     loop_long = min(d.attrs["time_loop_seconds"] for d in long)
-    rows = []
+    from railvib.pipeline import site_foundation
+
+    fitted = site_foundation(track_preset("ballasted_tram_54e1"), soil_preset("brussels"))
+    default_runs = [simulate(vehicle, track, defects, 30 / 3.6, foundation=fitted)
+                    for _ in range(3)]
+    n_default, size_default = describe(default_runs[0])
+    loop_default = min(d.attrs["time_loop_seconds"] for d in default_runs)
+    rows = [{"stage": "time loop, default case's fitted foundation (coupled: skyline solve)",
+             "size": size_default, "wall_s": loop_default,
+             "throughput": n_default / loop_default, "unit": "time steps/s", "peak_mb": None}]
     for name in SECTION_PRESETS:
         section = track_preset(name)
         found = lysmer_foundation(section, soil_preset(ESTIMATE_SOIL).layers[0])

@@ -246,18 +246,10 @@ class OneRailTrack:
                    resilient_damping=0.5 * d * track.resilient_damping_per_length)
 
 
-def support_spacing(track) -> float:
-    """Distance [m] between the support points of a track section: its sleeper spacing, or
-    its fastening spacing (slab and floating slab track)."""
-    if hasattr(track, "fastening_spacing"):
-        return track.fastening_spacing
-    return track.sleeper_spacing
-
-
 def pinned_pinned_frequency(track) -> float:
     """Pinned-pinned frequency [Hz] of the rail of `track` between its support points,
     (π/d)² √(EI/m) / 2π: the rail bending wavelength there is 2d."""
-    d = support_spacing(track)
+    d = track.support_spacing
     return (math.pi / d) ** 2 * math.sqrt(track.rail_bending_stiffness
                                           / track.rail_mass_per_length) / (2 * math.pi)
 
@@ -269,7 +261,7 @@ def lysmer_foundation(track, layer) -> Foundation:
     on a halfspace of the soil `layer` (a :class:`railvib.soil.Layer`, shear modulus G,
     Poisson's ratio ν, density ρ): k_f = 4 G r0/(1-ν), d_f = 3.4 r0² √(Gρ)/(1-ν),
     m_f = 0.27 ρ r0³/(1-ν); no coupling."""
-    r0 = math.sqrt(track.footprint_width * support_spacing(track) / math.pi)
+    r0 = math.sqrt(track.footprint_width * track.support_spacing / math.pi)
     G, nu, rho = layer.shear_modulus, layer.poisson_ratio, layer.density
     return Foundation(mass=0.27 * rho * r0**3 / (1 - nu), stiffness=4 * G * r0 / (1 - nu),
                       damping=3.4 * r0**2 * math.sqrt(G * rho) / (1 - nu),

@@ -88,6 +88,16 @@ class _Rails:
     pad_stiffness: float = quantity(unit="N/m", gt=0, description="stiffness of one rail pad (per rail seat)")
     pad_damping: float = quantity(unit="N s/m", ge=0, description="viscous damping of one rail pad")
 
+    @property
+    def pad_stiffness_per_length(self) -> float:
+        """Smeared pad stiffness under one rail, k_p / d [N/m^2], d the support spacing."""
+        return self.pad_stiffness / self.support_spacing
+
+    @property
+    def pad_damping_per_length(self) -> float:
+        """Smeared pad damping under one rail, c_p / d [N s/m^2]."""
+        return self.pad_damping / self.support_spacing
+
 
 @dataclass(frozen=True, kw_only=True)
 class BallastedTrack(_Rails):
@@ -145,14 +155,9 @@ class BallastedTrack(_Rails):
                              f"must be < sleeper_spacing = {self.sleeper_spacing:g} m", unit="m")
 
     @property
-    def pad_stiffness_per_length(self) -> float:
-        """Smeared pad stiffness under one rail, k_p / d [N/m^2]."""
-        return self.pad_stiffness / self.sleeper_spacing
-
-    @property
-    def pad_damping_per_length(self) -> float:
-        """Smeared pad damping under one rail, c_p / d [N s/m^2]."""
-        return self.pad_damping / self.sleeper_spacing
+    def support_spacing(self) -> float:
+        """Distance d between the rail's supports, the sleeper spacing [m]."""
+        return self.sleeper_spacing
 
     @property
     def sleeper_mass_per_length(self) -> float:
@@ -243,14 +248,9 @@ class SlabTrack(_Rails):
                              unit="m")
 
     @property
-    def pad_stiffness_per_length(self) -> float:
-        """Smeared pad stiffness under one rail, k_p / d [N/m^2]."""
-        return self.pad_stiffness / self.fastening_spacing
-
-    @property
-    def pad_damping_per_length(self) -> float:
-        """Smeared pad damping under one rail, c_p / d [N s/m^2]."""
-        return self.pad_damping / self.fastening_spacing
+    def support_spacing(self) -> float:
+        """Distance d between the rail's supports, the fastening spacing [m]."""
+        return self.fastening_spacing
 
     @property
     def slab_inertia_per_length(self) -> float:
@@ -346,14 +346,9 @@ class FloatingSlabTrack(_Rails):
         return self.base_slab_width > 0
 
     @property
-    def pad_stiffness_per_length(self) -> float:
-        """Smeared pad stiffness under one rail, k_p / d [N/m^2]."""
-        return self.pad_stiffness / self.fastening_spacing
-
-    @property
-    def pad_damping_per_length(self) -> float:
-        """Smeared pad damping under one rail, c_p / d [N s/m^2]."""
-        return self.pad_damping / self.fastening_spacing
+    def support_spacing(self) -> float:
+        """Distance d between the rail's supports, the fastening spacing [m]."""
+        return self.fastening_spacing
 
     @property
     def resilient_stiffness_per_length(self) -> float:

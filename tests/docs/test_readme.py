@@ -122,8 +122,10 @@ def run_line(readme_folder, tmp_path_factory):
 
 
 def _command_params():
+    """One per line; slow from the first slow line on, since each line runs the earlier ones."""
+    slow = False
     for index, line in enumerate(COMMANDS):
-        slow = shlex.split(line)[1] in SLOW_COMMANDS
+        slow = slow or shlex.split(line)[1] in SLOW_COMMANDS
         yield pytest.param(index, id=line, marks=[pytest.mark.slow] if slow else [])
 
 

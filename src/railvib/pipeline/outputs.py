@@ -3,6 +3,7 @@ written atomically (:mod:`railvib.io`), only after every computing step has succ
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from railvib._version import __version__
@@ -26,10 +27,12 @@ def write_outputs(scenario: Scenario, dataset, output_directory: str | Path, *,
     if rows:
         write_summary_csv(rows, directory / "summary.csv")
     if scenario.output.report or scenario.output.figures:
-        # the attributes results.nc carries, so the report's header reads as when it is rebuilt
-        # from the file (railvib report)
+        # the attributes results.nc carries, so the report (its header and provenance) reads as
+        # when it is rebuilt from the file (railvib report)
         build_report(dataset.assign_attrs(scenario=scenario.to_json(),
                                           railvib_version=__version__,
-                                          railvib_conventions=CONVENTIONS), directory,
+                                          railvib_conventions=CONVENTIONS,
+                                          cache_keys=json.dumps(cache_keys or {}, sort_keys=True)),
+                     directory,
                      figures=scenario.output.figures)
     return path

@@ -63,8 +63,54 @@ def open_page(path: Path) -> LoadedPage:
                 alt: i.alt, complete: i.complete, width: i.naturalWidth,
                 height: i.naturalHeight, shown: i.getBoundingClientRect().width}))""")
             headings = page.evaluate(
-                "() => Array.from(document.querySelectorAll('h1, h2')).map(h => h.textContent)")
+                "() => Array.from(document.querySelectorAll('h1, h2, h3')).map(h => h.textContent)")
             return LoadedPage(title=page.title(), errors=errors, images=images,
                               headings=headings)
         finally:
             browser.close()
+
+
+@dataclass
+class Layout:
+    """The page as laid out in one window: the document's width against the window's, and
+    where the summary (``#summary``) ends, in CSS px."""
+
+    width: int
+    height: int
+    document_width: int
+    viewport_width: int
+    summary_bottom: float | None
+    wide_elements: list[str] = field(default_factory=list)
+
+
+def measure_layout(path: Path, sizes, screenshot_dir: Path | None = None) -> list[Layout]:
+    """Lay `path` out in a window of each (width, height) in `sizes` and measure it; with
+    `screenshot_dir`, save what the first screen shows there as ``layout-WIDTHxHEIGHT.png``."""
+    sync_api = pytest.importorskip("playwright.sync_api")
+    executable = chromium_executable()
+    layouts = []
+    with sync_api.sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=executable, headless=True,
+                                             args=CHROMIUM_FLAGS)
+        try:
+            for width, height in sizes:
+                page = browser.new_page(viewport={"width": width, "height": height})
+                page.goto(path.resolve().as_uri(), wait_until="load")
+                measured = page.evaluate("""() => {
+                    const root = document.documentElement;
+                    const summary = document.querySelector('#summary');
+                    const wide = Array.from(document.body.querySelectorAll('*')).filter(e =>
+                        e.getBoundingClientRect().right > root.clientWidth + 0.5
+                        && !e.closest('.scroll')).map(e => e.tagName + '.' + e.className);
+                    return {document_width: root.scrollWidth, viewport_width: root.clientWidth,
+                            summary_bottom: summary ? summary.getBoundingClientRect().bottom
+                                                    : null,
+                            wide_elements: wide.slice(0, 10)};
+                }""")
+                if screenshot_dir is not None:
+                    page.screenshot(path=str(Path(screenshot_dir) / f"layout-{width}x{height}.png"))
+                layouts.append(Layout(width=width, height=height, **measured))
+                page.close()
+        finally:
+            browser.close()
+    return layouts

@@ -58,7 +58,11 @@ def test_every_output_is_written(default_run):
     text = (output / "summary.csv").read_text()
     assert "inf" not in text and "e-30" not in text
     assert "y: zero by symmetry at every receiver" in stdout
-    indicators = page[page.index("<h2>Indicators</h2>"):page.index("<h2>Variables</h2>")]
+    # the full indicator table is in the appendix, after the figures (issue 18: the summary
+    # comes first)
+    indicators = page[page.index("<h3>Indicators</h3>"):page.index("<h3>Variables</h3>")]
+    assert page.rindex("<img") < page.index("<section id='appendix'>") < page.index(
+        "<h3>Indicators</h3>")
     assert "zero by symmetry" in indicators
     assert "inf<" not in indicators and "e-30" not in indicators
 
@@ -155,4 +159,35 @@ def test_the_report_loads_in_a_browser_and_shows_every_figure(default_run):
     for image in page.images:
         assert image["complete"] and image["width"] > 100 and image["height"] > 100, image
         assert image["shown"] > 0, image
-    assert {"Warnings", "Indicators", "Figures", "Scenario"} <= set(page.headings)
+    assert {"Warnings", "Figures", "Appendix", "Indicators", "Provenance", "Scenario"} <= set(
+        page.headings)
+    assert page.headings.index("Warnings") < page.headings.index("Figures") < page.headings.index(
+        "Appendix") < page.headings.index("Indicators")
+
+
+@pytest.mark.slow
+def test_the_report_fits_the_window_with_the_summary_on_the_first_screen(default_run, tmp_path):
+    """The default case's report (seven warnings, five receivers) in Chromium at 1280 x 800 and
+    390 x 844: no sideways scrolling of the document, the summary within the first screen of
+    the desktop window; the screenshots are kept in the test's tmp folder."""
+    from browser import measure_layout
+
+    output, _ = default_run
+    desktop, phone = measure_layout(output / "report.html", [(1280, 800), (390, 844)],
+                                    screenshot_dir=tmp_path)
+    for layout in (desktop, phone):
+        assert layout.document_width <= layout.viewport_width, layout
+        assert layout.wide_elements == [], layout
+    assert desktop.summary_bottom is not None and desktop.summary_bottom <= 800, desktop
+    assert (tmp_path / "layout-1280x800.png").stat().st_size > 10_000
+
+
+@pytest.mark.slow
+def test_railvib_report_rebuilds_the_same_report_from_results_nc(default_run, tmp_path):
+    """`railvib report out/results.nc -o DIR` writes the report `railvib run` wrote, byte for
+    byte (summary, figures, appendix with the cache keys)."""
+    output, _ = default_run
+    result = CliRunner().invoke(app, ["report", str(output / "results.nc"), "-o", str(tmp_path)])
+    assert result.exit_code == 0, result.stderr
+    assert (tmp_path / "report.html").read_text() == (output / "report.html").read_text()
+    assert "track_soil_mobility-" in (output / "report.html").read_text()

@@ -1,4 +1,12 @@
-"""The self-contained HTML report of a results dataset (figures embedded as PNG data)."""
+"""The self-contained HTML report of a results dataset (figures embedded as PNG data).
+
+Order: the summary (:mod:`railvib.report.summary_html`: the case, the headline indicators in
+mm/s and dB, the criteria verdicts, the warnings) on the first screen; then the figures, each
+beside the numbers it explains (the method paper's Fig. 6 and Fig. 7 first); then an appendix
+with every indicator, the variables and the provenance (version, scenario, cache keys). Wide
+tables scroll in their own container, so the page never scrolls sideways; printed, tables and
+figures are not split across pages.
+"""
 
 from __future__ import annotations
 
@@ -7,12 +15,20 @@ import html
 import json
 from pathlib import Path
 
+import numpy as np
 import xarray as xr
 
 from railvib.io import scenario_of, write_bytes_atomic, write_text_atomic
 from railvib.report import paper_figures
 from railvib.report.defect_figure import defect_figure
 from railvib.report.figures import figure_of, plottable, png_bytes
+from railvib.report.summary_html import (
+    HEADLINE_COMPONENT,
+    MM_PER_M,
+    band_maximum,
+    defect_phrase,
+    summary_section,
+)
 
 CAPTIONS = {
     "time_histories": "vertical ground velocity at each receiver, with PPV and MTVV "
@@ -23,11 +39,39 @@ CAPTIONS = {
 }
 
 STYLE = """
-body { font-family: system-ui, sans-serif; max-width: 60rem; margin: 2rem auto; color: #222; }
-table { border-collapse: collapse; margin: 1rem 0; } td, th { border: 1px solid #ccc;
-padding: 0.2rem 0.6rem; text-align: left; } pre { background: #f6f6f6; padding: 1rem;
-overflow-x: auto; } figure { margin: 1.5rem 0; } img { max-width: 100%; }
-ul.warnings { background: #fff6e0; border-left: 4px solid #e0a000; padding: 0.6rem 2rem; }
+html { -webkit-text-size-adjust: 100%; }
+body { font-family: system-ui, sans-serif; max-width: 64rem; margin: 0 auto; padding: 0.8rem 1rem;
+color: #222; line-height: 1.35; overflow-wrap: anywhere; }
+h1 { font-size: 1.45rem; margin: 0.3rem 0 0.4rem; } h2 { font-size: 1.2rem; margin: 1.4rem 0 0.5rem; }
+h3 { font-size: 1.05rem; margin: 1.2rem 0 0.4rem; }
+#summary h2 { font-size: 1rem; margin: 0.6rem 0 0.2rem; }
+p.case { font-size: 1.05rem; margin: 0.3rem 0 0.5rem; } p.meta { color: #555; font-size: 0.85rem; margin: 0; }
+.scroll { max-width: 100%; overflow-x: auto; }
+table { border-collapse: collapse; margin: 0.4rem 0; font-size: 0.9rem; }
+td, th { border: 1px solid #ccc; padding: 0.15rem 0.45rem; text-align: left; vertical-align: top; }
+th { background: #f2f2f2; overflow-wrap: normal; }
+caption { text-align: left; font-size: 0.8rem; color: #555; caption-side: bottom; }
+table.headline td, table.numbers td { white-space: nowrap; overflow-wrap: normal; }
+td.fail, .fail { color: #a00000; font-weight: 600; } td.pass, .pass { color: #006000; }
+ul.criteria { margin: 0.3rem 0; padding-left: 1.3rem; font-size: 0.9rem; }
+p.note, p.rails { font-size: 0.85rem; margin: 0.3rem 0; }
+ul.warnings { background: #fff6e0; border-left: 4px solid #e0a000; padding: 0.3rem 0.5rem 0.3rem 1.6rem;
+margin: 0.2rem 0; font-size: 0.8rem; }
+pre { background: #f6f6f6; padding: 0.6rem; white-space: pre-wrap;
+ overflow-wrap: anywhere; font-size: 0.8rem; }
+.figure-block { margin: 1.2rem 0; } figure { margin: 0.4rem 0; } img { max-width: 100%; height: auto; }
+figcaption { font-size: 0.85rem; color: #444; }
+@media (max-width: 600px) { body { font-size: 0.9rem; } h1 { font-size: 1.2rem; } }
+@media print {
+  body { max-width: none; padding: 0; font-size: 10pt; }
+  .scroll { overflow: visible; }
+  table { page-break-inside: avoid; break-inside: avoid; font-size: 8pt; }
+  thead { display: table-header-group; } tr { page-break-inside: avoid; break-inside: avoid; }
+  .figure-block, figure, pre, ul.warnings { page-break-inside: avoid; break-inside: avoid; }
+  h2, h3 { page-break-after: avoid; break-after: avoid; }
+  #appendix { page-break-before: always; break-before: page; }
+  table.headline td, table.numbers td { white-space: normal; }
+}
 """
 
 
@@ -40,43 +84,167 @@ def build_report(dataset: xr.Dataset, directory: str | Path, *, figures: bool = 
     scenario = scenario_of(dataset)
     title = scenario.get("title", "railvib results")
     parts = [f"<h1>{html.escape(title)}</h1>",
-             f"<p>railvib {html.escape(dataset.attrs.get('railvib_version', '?'))}; "
-             f"conventions: {html.escape(dataset.attrs.get('railvib_conventions', ''))}</p>"]
-    if scenario.get("description"):
-        parts.append(f"<p>{html.escape(scenario['description'])}</p>")
-    parts.append(_rails(dataset))
-    parts.append(_warnings(dataset))
-    parts.append(_indicator_table(dataset))
-    parts.append("<h2>Variables</h2>" + _variable_table(dataset))
+             f"<p class='meta'>railvib {html.escape(dataset.attrs.get('railvib_version', '?'))}; "
+             f"conventions: {html.escape(dataset.attrs.get('railvib_conventions', ''))}</p>",
+             summary_section(dataset, rails=_rails(dataset), symmetry=_symmetry_lines(dataset))]
     if figures:
-        parts.append("<h2>Figures</h2>")
-        names = plottable(dataset)
-        if "contact_force" in names and "dynamic_force" in names:
-            names.remove("dynamic_force")       # the same curves less the static wheel load
-        named = []
-        if paper_figures.has_indicators(dataset):
-            names = [name for name in names if name not in paper_figures.SHOWN]
-            named = [("time_histories", lambda: paper_figures.time_histories(dataset)),
-                     ("band_spectra", lambda: paper_figures.band_spectra(dataset))]
-        named += [(name, lambda n=name: figure_of(dataset[n])) for name in names]
-        named.append(("defects", lambda: defect_figure(dataset)))
-        for name, draw in named:
-            figure = draw()
-            if figure is None:
-                continue
-            data = png_bytes(figure)
-            write_bytes_atomic(directory / "figures" / f"{name}.png", data)
-            encoded = base64.b64encode(data).decode()
-            caption = html.escape(dataset[name].attrs.get("long_name", name)
-                                  if name in dataset else CAPTIONS.get(name, name))
-            parts.append(f'<figure><img alt="{html.escape(name)}" src="data:image/png;base64,'
-                         f'{encoded}"><figcaption>{caption}</figcaption></figure>')
-    parts.append("<h2>Scenario</h2><pre>"
-                 + html.escape(json.dumps(scenario, indent=2, sort_keys=True)) + "</pre>")
+        blocks = _figure_blocks(dataset, directory)
+        if blocks:
+            parts.append("<section id='figures'><h2>Figures</h2>" + "".join(blocks) + "</section>")
+    parts.append(_appendix(dataset, scenario))
     page = ("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+            "<meta name='viewport' content='width=device-width, initial-scale=1'>"
             f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>"
-            + "\n".join(parts) + "</body></html>\n")
+            + "\n".join(p for p in parts if p) + "</body></html>\n")
     return write_text_atomic(directory / "report.html", page)
+
+
+def _figure_blocks(dataset: xr.Dataset, directory: Path) -> list[str]:
+    """Each figure (written to ``figures/NAME.png`` and embedded) with the numbers it explains:
+    the paper figures first, then one per plottable variable, the defects last."""
+    names = plottable(dataset)
+    if "contact_force" in names and "dynamic_force" in names:
+        names.remove("dynamic_force")       # the same curves less the static wheel load
+    named = []
+    if paper_figures.has_indicators(dataset):
+        names = [name for name in names if name not in paper_figures.SHOWN]
+        named = [("time_histories", lambda: paper_figures.time_histories(dataset)),
+                 ("band_spectra", lambda: paper_figures.band_spectra(dataset))]
+    named += [(name, lambda n=name: figure_of(dataset[n])) for name in names]
+    named.append(("defects", lambda: defect_figure(dataset)))
+    blocks = []
+    for name, draw in named:
+        figure = draw()
+        if figure is None:
+            continue
+        data = png_bytes(figure)
+        write_bytes_atomic(directory / "figures" / f"{name}.png", data)
+        encoded = base64.b64encode(data).decode()
+        caption = html.escape(dataset[name].attrs.get("long_name", name)
+                              if name in dataset else CAPTIONS.get(name, name))
+        blocks.append(f"<div class='figure-block' id='figure-{html.escape(name)}'>"
+                      f"<figure><img alt='{html.escape(name)}' src='data:image/png;base64,"
+                      f"{encoded}'><figcaption>{caption}</figcaption></figure>"
+                      f"{FIGURE_NUMBERS.get(name, lambda d: '')(dataset)}</div>")
+    return blocks
+
+
+def _numbers_table(columns: list[tuple[str, list[str]]], caption: str) -> str:
+    """A small table of the numbers a figure explains, in its own scroll container."""
+    header = "".join(f"<th>{html.escape(h)}</th>" for h, _ in columns)
+    rows = "".join("<tr>" + "".join(f"<td>{html.escape(texts[i])}</td>" for _, texts in columns)
+                   + "</tr>" for i in range(len(columns[0][1])))
+    return (f"<div class='scroll'><table class='numbers'><caption>{html.escape(caption)}"
+            f"</caption><thead><tr>{header}</tr></thead><tbody>{rows}</tbody></table></div>")
+
+
+def _time_history_numbers(dataset: xr.Dataset) -> str:
+    """PPV, its time and MTVV of the vertical velocity per receiver (what Fig. 6 shows)."""
+    from railvib.io.summary import ZERO_BY_SYMMETRY
+
+    c = HEADLINE_COMPONENT
+    velocity = dataset["velocity"].sel(component=c)
+    peak_time = velocity["time"].values[np.argmax(np.abs(velocity.values), axis=-1)]
+    zero = _zero_flags(dataset, c)
+    columns = [("receiver", [str(r) for r in dataset["receiver"].values]),
+               (f"PPV {c} [mm/s]", [f"{MM_PER_M * v:.3g}" for v in dataset["ppv"].sel(component=c)
+                                    .values]),
+               ("time of the peak [s]", [f"{t:.3f}" for t in peak_time]),
+               (f"MTVV {c} [mm/s]", [f"{MM_PER_M * v:.3g}" for v in dataset["mtvv"]
+                                     .sel(component=c).values])]
+    columns = [(h, [ZERO_BY_SYMMETRY if zero[i] and h != "receiver" else t
+                    for i, t in enumerate(texts)]) for h, texts in columns]
+    return _numbers_table(columns, "the numbers of the figure: PPV, when it occurs, and MTVV")
+
+
+def _band_numbers(dataset: xr.Dataset) -> str:
+    """The largest band level, VdB and the DIN 4150-3 dominant frequency (what Fig. 7 shows)."""
+    from railvib.io.summary import ZERO_BY_SYMMETRY
+
+    c = HEADLINE_COMPONENT
+    zero = _zero_flags(dataset, c)
+    columns = [("receiver", [str(r) for r in dataset["receiver"].values])]
+    rms = dataset["band_level"].sel(component=c).values
+    labels = (dataset["band_label"].values if "band_label" in dataset.coords
+              else [f"{b:g}" for b in dataset["band"].values])
+    columns.append((f"band max {c} [dB re 1e-9 m/s] (RMS)", [
+        ZERO_BY_SYMMETRY if zero[i] else "—" if not np.any(np.isfinite(row))
+        else f"{np.nanmax(row):.1f} ({labels[int(np.nanargmax(row))]} Hz)"
+        for i, row in enumerate(rms)]))
+    if "band_level_max_running" in dataset:
+        columns.append(band_maximum(dataset, c))
+    if "vdb" in dataset:
+        columns.append((f"VdB {c} [dB re 1 µin/s]", [
+            ZERO_BY_SYMMETRY if zero[i] else f"{v:.1f}"
+            for i, v in enumerate(dataset["vdb"].sel(component=c).values)]))
+    if "din4150_3_dominant_frequency" in dataset:
+        columns.append(("DIN 4150-3 dominant frequency [Hz]", [
+            f"{f:.3g}" for f in dataset["din4150_3_dominant_frequency"].values]))
+    return _numbers_table(columns, "the numbers of the figure: the largest band level (and its "
+                                   "band) of each reading, VdB, the dominant frequency")
+
+
+def _force_numbers(dataset: xr.Dataset) -> str:
+    """Static load and the extremes of each wheel's contact force [kN] (what the figure shows)."""
+    force = dataset["contact_force"]
+    if "wheel" not in force.dims:
+        return ""
+    labels = (dataset["wheel_label"].values if "wheel_label" in dataset.coords
+              else [f"wheel {w}" for w in force["wheel"].values])
+    axis = [d for d in force.dims if d != "wheel"]
+    columns = [("wheel", [str(w) for w in labels])]
+    if "static_wheel_load" in dataset:
+        columns.append(("static load [kN]", [f"{1e-3 * v:.3g}"
+                                             for v in dataset["static_wheel_load"].values]))
+    columns += [("largest [kN]", [f"{1e-3 * v:.3g}" for v in force.max(axis).values]),
+                ("smallest [kN]", [f"{1e-3 * v:.3g}" for v in force.min(axis).values])]
+    return _numbers_table(columns, "the numbers of the figure: each wheel's contact force")
+
+
+def _defect_numbers(dataset: xr.Dataset) -> str:
+    defects = scenario_of(dataset).get("defect") or []
+    if not defects:
+        return ""
+    items = "".join(f"<li>{html.escape(defect_phrase(d))}</li>" for d in defects)
+    return f"<ul class='criteria'>{items}</ul>"
+
+
+FIGURE_NUMBERS = {"time_histories": _time_history_numbers, "band_spectra": _band_numbers,
+                  "contact_force": _force_numbers, "defects": _defect_numbers}
+"""The numbers printed beside each figure, by figure name."""
+
+
+def _zero_flags(dataset: xr.Dataset, component: str) -> np.ndarray:
+    from railvib.io.summary import FLAG
+
+    if FLAG in dataset:
+        return dataset[FLAG].sel(component=component).values.astype(bool)
+    return np.zeros(dataset.sizes["receiver"], dtype=bool)
+
+
+def _appendix(dataset: xr.Dataset, scenario: dict) -> str:
+    """Every indicator (stored units), the standards, the variables and the provenance."""
+    parts = ["<section id='appendix'><h2>Appendix</h2>", _indicator_tables(dataset),
+             "<h3>Variables</h3><div class='scroll'>" + _variable_table(dataset) + "</div>",
+             "<h3>Provenance</h3>" + _provenance(dataset),
+             "<h3>Scenario</h3><pre>"
+             + html.escape(json.dumps(scenario, indent=2, sort_keys=True)) + "</pre></section>"]
+    return "".join(parts)
+
+
+def _provenance(dataset: xr.Dataset) -> str:
+    """Version, conventions, source model, foundation and cache keys of the run."""
+    rows = [("railvib version", dataset.attrs.get("railvib_version", "?")),
+            ("conventions", dataset.attrs.get("railvib_conventions", ""))]
+    for key in ("source_model", "foundation_source", "simulation_time_step", "notes"):
+        if dataset.attrs.get(key) not in (None, ""):
+            value = dataset.attrs[key]
+            rows.append((key.replace("_", " "), f"{value:.6g}" if isinstance(value, float | np.floating)
+                         else str(value)))
+    keys = json.loads(dataset.attrs.get("cache_keys", "{}") or "{}")
+    rows += [(f"cache key ({name})", str(key)) for name, key in sorted(keys.items())]
+    body = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in rows)
+    return f"<div class='scroll'><table class='provenance'>{body}</table></div>"
 
 
 STANDARDS = {
@@ -118,12 +286,66 @@ def _rails(dataset: xr.Dataset) -> str:
     return f"<p class='rails'>{html.escape(text)}</p>" if text else ""
 
 
-def _warnings(dataset: xr.Dataset) -> str:
-    warnings = json.loads(dataset.attrs.get("warnings", "[]") or "[]")
-    if not warnings:
+def _symmetry_lines(dataset: xr.Dataset) -> str:
+    """One line per component zero by symmetry at some receiver, naming the receivers."""
+    from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
+
+    if FLAG not in dataset or not dataset[FLAG].values.any():
         return ""
-    items = "".join(f"<li>{html.escape(w)}</li>" for w in warnings)
-    return f"<h2>Warnings</h2><ul class='warnings'>{items}</ul>"
+    lines = []
+    for component in dataset["component"].values:
+        zero = dataset[FLAG].sel(component=component).values.astype(bool)
+        if zero.any():
+            where = ("every receiver" if zero.all() else
+                     ", ".join(str(r) for r in dataset["receiver"].values[zero]))
+            lines.append(f"{component}: {ZERO_BY_SYMMETRY} at {where}")
+    return ("<p class='note'>" + html.escape("; ".join(lines)) + " (a plane of symmetry of the "
+            "track and the load: written as 0, levels in dB as NaN; see the appendix).</p>")
+
+
+def _indicator_tables(dataset: xr.Dataset) -> str:
+    """Every scalar indicator in its stored unit, one narrow table per receiver (rows: the
+    indicators; columns: the components), so that no table is wider than a phone."""
+    from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
+
+    names = [n for n, v in dataset.data_vars.items()
+             if v.dims in (("receiver",), ("receiver", "component")) and n != FLAG]
+    if not names or "receiver" not in dataset.dims:
+        return ""
+    components = [str(c) for c in dataset["component"].values] if "component" in dataset.coords \
+        else []
+    zero = dataset[FLAG].values.astype(bool) if FLAG in dataset else None
+    header = "<tr><th>indicator</th><th>units</th>" + "".join(
+        f"<th>{html.escape(c)}</th>" for c in components) + "</tr>"
+    tables = []
+    for i, receiver in enumerate(dataset["receiver"].values):
+        rows = []
+        for name in names:
+            variable = dataset[name]
+            head = (f"<td>{html.escape(str(name))}</td>"
+                    f"<td>{html.escape(str(variable.attrs.get('units', '')))}</td>")
+            if variable.dims == ("receiver",):
+                span = f" colspan='{len(components)}'" if len(components) > 1 else ""
+                rows.append(f"<tr>{head}<td{span}>{_number(variable.values[i])}</td></tr>")
+                continue
+            cells = "".join(f"<td>{ZERO_BY_SYMMETRY}</td>" if zero is not None and zero[i, j]
+                            else f"<td>{_number(variable.values[i, j])}</td>"
+                            for j in range(len(components)))
+            rows.append(f"<tr>{head}{cells}</tr>")
+        label = f"receiver {receiver}"
+        if "receiver_side" in dataset.coords:
+            label += f", {dataset['receiver_side'].values[i]} side"
+        tables.append(f"<div class='scroll'><table class='indicators'><caption>"
+                      f"{html.escape(label)}</caption><thead>{header}</thead><tbody>"
+                      f"{''.join(rows)}</tbody></table></div>")
+    return ("<h3>Indicators</h3><p class='note'>Every indicator in the unit results.nc and "
+            "summary.csv hold it in (SI: m/s, m/s^2; levels in dB).</p>" + "".join(tables)
+            + _symmetry_note(dataset) + "<h3>Standards</h3><div class='scroll'>"
+            + _standards_table(dataset) + "</div>")
+
+
+def _number(value) -> str:
+    return f"{float(value):.4g}"
 
 
 def _standards_table(dataset: xr.Dataset) -> str:
@@ -138,20 +360,6 @@ def _standards_table(dataset: xr.Dataset) -> str:
             + "".join(rows) + "</table>")
 
 
-def _indicator_table(dataset: xr.Dataset) -> str:
-    from railvib.io import summary_rows
-
-    rows = summary_rows(dataset)
-    if not rows:
-        return ""
-    header = "".join(f"<th>{html.escape(k)}</th>" for k in rows[0])
-    body = "".join("<tr>" + "".join(
-        f"<td>{v:.4g}</td>" if isinstance(v, float) else f"<td>{html.escape(str(v))}</td>"
-        for v in row.values()) + "</tr>" for row in rows)
-    return (f"<h2>Indicators</h2><table><tr>{header}</tr>{body}</table>"
-            + _symmetry_note(dataset) + _standards_table(dataset))
-
-
 def _symmetry_note(dataset: xr.Dataset) -> str:
     from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
 
@@ -164,8 +372,10 @@ def _symmetry_note(dataset: xr.Dataset) -> str:
 
 
 def _variable_table(dataset: xr.Dataset) -> str:
+    """Every data variable, by name: results.nc stores the complex ones in another order than
+    the run holds them, and the report rebuilt from the file must read the same."""
     rows = ["<tr><th>variable</th><th>meaning</th><th>units</th><th>dimensions</th></tr>"]
-    for name, variable in dataset.data_vars.items():
+    for name, variable in sorted(dataset.data_vars.items(), key=lambda item: str(item[0])):
         dims = ", ".join(f"{d} ({variable.sizes[d]})" for d in variable.dims)
         rows.append(f"<tr><td>{html.escape(str(name))}</td>"
                     f"<td>{html.escape(str(variable.attrs.get('long_name', '')))}</td>"

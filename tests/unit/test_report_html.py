@@ -130,6 +130,19 @@ def test_the_case_sentence_converts_the_speed_and_sizes():
                                    "y = 3 m on one rail.")
 
 
+def test_a_results_file_without_a_case_or_indicators_gets_no_empty_summary(tmp_path):
+    time = np.arange(100) * 1e-3
+    dataset = xr.Dataset(
+        {"velocity": (("receiver", "time"), np.zeros((1, 100)), {"units": "m/s",
+                                                               "long_name": "ground velocity"})},
+        coords={"receiver": ("receiver", ["2 m"], {"units": "", "long_name": "receiver"}),
+                "time": ("time", time, {"units": "s", "long_name": "time"})},
+        attrs={"scenario": '{"title": "t"}'})
+    page = build_report(dataset, tmp_path, figures=False).read_text(encoding="utf-8")
+    assert "<section id='summary'></section>" in page and "Vehicle" not in page
+    assert page.index("<section id='summary'>") < page.index("<section id='appendix'>")
+
+
 def test_components_zero_by_symmetry_and_sides_are_shown(tmp_path):
     dataset = results(tmp_path, sides=True)
     page = build_report(dataset, tmp_path, figures=False).read_text(encoding="utf-8")

@@ -92,7 +92,8 @@ def summary_section(dataset: xr.Dataset, *, rails: str = "", symmetry: str = "")
     from railvib.io import scenario_of
 
     scenario = scenario_of(dataset)
-    parts = [f"<p class='case'>{html.escape(case_sentence(scenario))}</p>"]
+    described = any(key in scenario for key in ("vehicle", "track", "soil", "defect"))
+    parts = [f"<p class='case'>{html.escape(case_sentence(scenario))}</p>"] if described else []
     if scenario.get("description"):
         parts.append(f"<p class='note'>{html.escape(scenario['description'])}</p>")
     parts.append(headline_table(dataset))

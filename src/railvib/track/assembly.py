@@ -170,118 +170,152 @@ def assemble_track(track: OneRailTrack, foundation: Foundation, *, y_start: floa
     h = d / n_e
     factor = np.ones(n_sleeper) if support_factor is None else np.asarray(support_factor, float)
     layout = _Layout(track, n_sleeper, n_e)
-    n_dof = layout.n_dof
     sleeper_dofs = np.stack([layout.rail[::n_e], layout.under_pad, layout.foundation], axis=1)
     element_dofs = _element_dofs(layout.rail)
+    parts = _Triplets(_SupportForces(n_sleeper))
 
-    rows, cols, m_val, c_val, k_val = [], [], [], [], []
-
-    def add(dofs, m, c, k):
-        r, cc = np.meshgrid(dofs, dofs, indexing="ij")
-        rows.append(r.ravel())
-        cols.append(cc.ravel())
-        m_val.append(np.broadcast_to(m, r.shape).ravel())
-        c_val.append(np.broadcast_to(c, r.shape).ravel())
-        k_val.append(np.broadcast_to(k, r.shape).ravel())
-
-    def add_beam(element_dofs, beam):
-        ke = element_stiffness(bending_stiffness=beam.bending_stiffness, length=h)
-        me = element_mass(mass_per_length=beam.mass_per_length, length=h)
-        ce = beam.loss_factor / (2 * np.pi * RAIL_DAMPING_FREQUENCY) * ke
-        for dofs in element_dofs:
-            add(dofs, me, ce, ke)
-
-    add_beam(element_dofs, Beam(track.rail_bending_stiffness, track.rail_mass_per_length,
-                                track.rail_loss_factor))
-    slabs = [(track.slab, layout.slab), (track.base_slab, layout.base)]
-    for beam, node_dofs in slabs:
+    parts.beam(element_dofs, Beam(track.rail_bending_stiffness, track.rail_mass_per_length,
+                                  track.rail_loss_factor), h)
+    for beam, node_dofs in ((track.slab, layout.slab), (track.base_slab, layout.base)):
         if beam is not None:
-            add_beam(_element_dofs(node_dofs), beam)
+            parts.beam(_element_dofs(node_dofs), beam, h)
     if track.continuous_pads:     # a Winkler layer between the rail and the slab elements
-        layer = element_mass(mass_per_length=1.0, length=h) / d
-        layer = np.block([[layer, -layer], [-layer, layer]])
-        for e, (rail, slab) in enumerate(zip(element_dofs, _element_dofs(layout.slab),
-                                             strict=True)):
-            f = factor[min(round((e + 0.5) / n_e), n_sleeper - 1)]   # the nearest support
-            add(np.concatenate([rail, slab]), np.zeros((8, 8)), track.pad_damping * layer,
-                f * track.pad_stiffness * layer)
-
-    link = np.array([[1.0, -1.0], [-1.0, 1.0]])
-    zero2 = np.zeros((2, 2))
-    half = 0.5
-    forces = _SupportForces(n_sleeper)
-
-    def spring(j, a, b, k, c, record=None):
-        add(np.array([a, b]), zero2, c * link, k * link)
-        if record is not None:
-            forces.add(j, record, a, b, k, c, 0.0)
-
-    def point_mass(dof, m):
-        add(np.array([dof]), np.array([[m]]), np.zeros((1, 1)), np.zeros((1, 1)))
-
+        _continuous_pads(parts, track, element_dofs, _element_dofs(layout.slab), factor, h, d,
+                         n_e)
     for j, (w, s, f) in enumerate(sleeper_dofs):
         k_pad = factor[j] * track.pad_stiffness
         if track.continuous_pads:          # the layer's force over d about the support
-            forces.add(j, 0, w, s, k_pad, track.pad_damping, 0.0)
+            parts.forces.add(j, 0, w, s, k_pad, track.pad_damping, 0.0)
         else:
-            spring(j, w, s, k_pad, track.pad_damping, record=0)
+            parts.spring(j, w, s, k_pad, track.pad_damping, record=0)
         if track.kind == "ballasted":
-            on_mat = track.ballast_mat_stiffness > 0
-            top, bottom = s, layout.mat[j] if on_mat else f     # the ballast between them
-            if track.under_sleeper_pad_stiffness > 0:
-                top = layout.usp[j]
-                spring(j, s, top, track.under_sleeper_pad_stiffness,
-                       track.under_sleeper_pad_damping)
-            spring(j, top, bottom, factor[j] * track.ballast_stiffness, track.ballast_damping,
-                   record=None if on_mat else 1)
-            if on_mat:
-                spring(j, bottom, f, track.ballast_mat_stiffness, track.ballast_mat_damping,
-                       record=1)
-            if top == s and bottom == f:     # the plain chain: ballast mass on the foundation
-                point_mass(s, track.sleeper_mass)
-                base_mass = half * foundation.mass + track.ballast_mass
-            else:                            # half at the ballast top, half at its bottom
-                point_mass(s, track.sleeper_mass + (half * track.ballast_mass if top == s else 0))
-                if top != s:
-                    point_mass(top, half * track.ballast_mass)
-                base_mass = half * foundation.mass + (0 if on_mat else half * track.ballast_mass)
-                if on_mat:
-                    point_mass(bottom, half * track.ballast_mass)
+            base_mass = _ballasted_chain(parts, track, layout, foundation, j, s, f, factor[j])
         elif track.kind == "floating_slab":
-            spring(j, s, layout.resilient_bottom[j], factor[j] * track.resilient_stiffness,
-                   track.resilient_damping, record=None if layout.base is not None else 1)
-            base_mass = half * foundation.mass
+            parts.spring(j, s, layout.resilient_bottom[j], factor[j] * track.resilient_stiffness,
+                         track.resilient_damping, record=None if layout.base is not None else 1)
+            base_mass = 0.5 * foundation.mass
         else:
-            base_mass = half * foundation.mass
-        add(np.array([f]), np.array([[base_mass]]),
-            np.array([[half * foundation.damping]]), np.array([[half * foundation.stiffness]]))
-        forces.add(j, 2, f, -1, half * foundation.stiffness, half * foundation.damping, 0.0)
-        if layout.foundation_on_slab:      # the reaction of the foundation lumped on the slab
-            forces.add(j, 1, f, -1, half * foundation.stiffness, half * foundation.damping,
-                       half * foundation.mass)
-            for other in (j - 1, j + 1):
-                if 0 <= other < n_sleeper:
-                    forces.add(j, 1, f, sleeper_dofs[other, 2],
-                               half * foundation.coupling_stiffness,
-                               half * foundation.coupling_damping, 0.0)
-        if j + 1 < n_sleeper:
-            f_next = sleeper_dofs[j + 1, 2]
-            add(np.array([f, f_next]), zero2, half * foundation.coupling_damping * link,
-                half * foundation.coupling_stiffness * link)
-    rows, cols = np.concatenate(rows), np.concatenate(cols)
-
-    def sparse(values):
-        return scipy.sparse.csc_matrix((np.concatenate(values), (rows, cols)),
-                                       shape=(n_dof, n_dof))
-
-    M, C, K = sparse(m_val), sparse(c_val), sparse(k_val)
+            base_mass = 0.5 * foundation.mass
+        _foundation_support(parts, foundation, layout, sleeper_dofs, j, f, base_mass)
+    M, C, K = parts.matrices(layout.n_dof)
     top, start = skyline.envelope([M, C, K])
     return TrackModel(track=track, foundation=foundation, y_start=float(y_start),
                       element_length=h, elements_per_bay=n_e, element_dofs=element_dofs,
                       sleeper_positions=y_start + d * np.arange(n_sleeper),
                       sleeper_dofs=sleeper_dofs, support_factor=factor,
-                      force_dofs=forces.dofs, force_coefficients=forces.coefficients,
+                      force_dofs=parts.forces.dofs, force_coefficients=parts.forces.coefficients,
                       mass=M, damping=C, stiffness=K, top=top, start=start)
+
+
+_LINK = np.array([[1.0, -1.0], [-1.0, 1.0]])
+"""Element matrix of a spring (or damper) between two dofs."""
+
+
+class _Triplets:
+    """The (row, column, M, C, K) triplets of the track matrices, added element by element in
+    the order of :func:`assemble_track` (so the sums, and the matrices, are reproducible to the
+    bit), and the recorded support forces."""
+
+    def __init__(self, forces: _SupportForces):
+        self.rows, self.cols, self.m, self.c, self.k = [], [], [], [], []
+        self.forces = forces
+
+    def add(self, dofs, m, c, k):
+        r, cc = np.meshgrid(dofs, dofs, indexing="ij")
+        self.rows.append(r.ravel())
+        self.cols.append(cc.ravel())
+        self.m.append(np.broadcast_to(m, r.shape).ravel())
+        self.c.append(np.broadcast_to(c, r.shape).ravel())
+        self.k.append(np.broadcast_to(k, r.shape).ravel())
+
+    def beam(self, element_dofs, beam, h):
+        """Euler–Bernoulli elements of length `h` [m], the loss factor as stiffness-proportional
+        damping exact at :data:`RAIL_DAMPING_FREQUENCY`."""
+        ke = element_stiffness(bending_stiffness=beam.bending_stiffness, length=h)
+        me = element_mass(mass_per_length=beam.mass_per_length, length=h)
+        ce = beam.loss_factor / (2 * np.pi * RAIL_DAMPING_FREQUENCY) * ke
+        for dofs in element_dofs:
+            self.add(dofs, me, ce, ke)
+
+    def spring(self, j, a, b, k, c, record=None):
+        """A spring k and damper c between dofs a and b at support j, recorded as force
+        `record` of that support (None: not recorded)."""
+        self.add(np.array([a, b]), np.zeros((2, 2)), c * _LINK, k * _LINK)
+        if record is not None:
+            self.forces.add(j, record, a, b, k, c, 0.0)
+
+    def point_mass(self, dof, m):
+        self.add(np.array([dof]), np.array([[m]]), np.zeros((1, 1)), np.zeros((1, 1)))
+
+    def matrices(self, n_dof):
+        """M, C, K as sparse (n_dof, n_dof) matrices."""
+        rows, cols = np.concatenate(self.rows), np.concatenate(self.cols)
+
+        def sparse(values):
+            return scipy.sparse.csc_matrix((np.concatenate(values), (rows, cols)),
+                                           shape=(n_dof, n_dof))
+
+        return sparse(self.m), sparse(self.c), sparse(self.k)
+
+
+def _continuous_pads(parts, track, rail_elements, slab_elements, factor, h, d, n_e):
+    """A continuous embedding: the consistent Winkler layer between each rail element and the
+    slab element under it, the support factor of the nearest support."""
+    layer = element_mass(mass_per_length=1.0, length=h) / d
+    layer = np.block([[layer, -layer], [-layer, layer]])
+    n_sleeper = factor.size
+    for e, (rail, slab) in enumerate(zip(rail_elements, slab_elements, strict=True)):
+        f = factor[min(round((e + 0.5) / n_e), n_sleeper - 1)]   # the nearest support
+        parts.add(np.concatenate([rail, slab]), np.zeros((8, 8)), track.pad_damping * layer,
+                  f * track.pad_stiffness * layer)
+
+
+def _ballasted_chain(parts, track, layout, foundation, j, s, f, factor) -> float:
+    """Under the sleeper s of support j: [under-sleeper pad,] ballast [, mat] down to the
+    foundation mass f, and the masses; returns the mass lumped on f (the foundation's half, and
+    the ballast's where the plain chain puts it)."""
+    half = 0.5
+    on_mat = track.ballast_mat_stiffness > 0
+    top, bottom = s, layout.mat[j] if on_mat else f     # the ballast between them
+    if track.under_sleeper_pad_stiffness > 0:
+        top = layout.usp[j]
+        parts.spring(j, s, top, track.under_sleeper_pad_stiffness, track.under_sleeper_pad_damping)
+    parts.spring(j, top, bottom, factor * track.ballast_stiffness, track.ballast_damping,
+                 record=None if on_mat else 1)
+    if on_mat:
+        parts.spring(j, bottom, f, track.ballast_mat_stiffness, track.ballast_mat_damping,
+                     record=1)
+    if top == s and bottom == f:     # the plain chain: ballast mass on the foundation
+        parts.point_mass(s, track.sleeper_mass)
+        return half * foundation.mass + track.ballast_mass
+    # half the ballast mass at its top, half at its bottom
+    parts.point_mass(s, track.sleeper_mass + (half * track.ballast_mass if top == s else 0))
+    if top != s:
+        parts.point_mass(top, half * track.ballast_mass)
+    if on_mat:
+        parts.point_mass(bottom, half * track.ballast_mass)
+    return half * foundation.mass + (0 if on_mat else half * track.ballast_mass)
+
+
+def _foundation_support(parts, foundation, layout, sleeper_dofs, j, f, base_mass):
+    """The foundation mass f of support j (carrying `base_mass`) on its spring and damper to the
+    base, its coupling to the next support, and the recorded base (and slab) forces."""
+    half = 0.5
+    n_sleeper = sleeper_dofs.shape[0]
+    parts.add(np.array([f]), np.array([[base_mass]]), np.array([[half * foundation.damping]]),
+              np.array([[half * foundation.stiffness]]))
+    parts.forces.add(j, 2, f, -1, half * foundation.stiffness, half * foundation.damping, 0.0)
+    if layout.foundation_on_slab:      # the reaction of the foundation lumped on the slab
+        parts.forces.add(j, 1, f, -1, half * foundation.stiffness, half * foundation.damping,
+                         half * foundation.mass)
+        for other in (j - 1, j + 1):
+            if 0 <= other < n_sleeper:
+                parts.forces.add(j, 1, f, sleeper_dofs[other, 2],
+                                 half * foundation.coupling_stiffness,
+                                 half * foundation.coupling_damping, 0.0)
+    if j + 1 < n_sleeper:
+        parts.spring(j, f, sleeper_dofs[j + 1, 2], half * foundation.coupling_stiffness,
+                     half * foundation.coupling_damping)
 
 
 def _element_dofs(node_dofs) -> np.ndarray:

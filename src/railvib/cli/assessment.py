@@ -132,9 +132,15 @@ def report(
     results: Annotated[Path, typer.Argument(help="A results.nc written by railvib run.")],
     output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path("report"),
 ) -> None:
-    """Rebuild the figures and report.html from a results file, without recomputing."""
+    """Rebuild the figures and report.html from a results file, without recomputing.
+
+    Figure files are named by railvib (never by the file's variable names) inside the output
+    folder; a file with absurd or non-finite numbers is refused."""
     from railvib.io import read_results
+    from railvib.io.plausibility import check_plausible
     from railvib.report import build_report
 
-    path = build_report(read_results(results), output)
+    dataset = read_results(results)
+    check_plausible(dataset, results)
+    path = build_report(dataset, output)
     out.print(f"wrote {path}")

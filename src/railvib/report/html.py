@@ -21,6 +21,7 @@ import xarray as xr
 from railvib.io import scenario_of, write_bytes_atomic, write_text_atomic
 from railvib.report import paper_figures
 from railvib.report.defect_figure import defect_figure
+from railvib.report.file_names import figure_stems
 from railvib.report.figures import figure_of, plottable, png_bytes
 from railvib.report.summary_html import (
     HEADLINE_COMPONENT,
@@ -100,7 +101,8 @@ def build_report(dataset: xr.Dataset, directory: str | Path, *, figures: bool = 
 
 
 def _figure_blocks(dataset: xr.Dataset, directory: Path) -> list[str]:
-    """Each figure (written to ``figures/NAME.png`` and embedded) with the numbers it explains:
+    """Each figure (written to ``figures/STEM.png``, STEM a safe name made of the figure's name by
+    :func:`~railvib.report.file_names.figure_stems`, and embedded) with the numbers it explains:
     the paper figures first, then one per plottable variable, the defects last."""
     names = plottable(dataset)
     if "contact_force" in names and "dynamic_force" in names:
@@ -112,13 +114,14 @@ def _figure_blocks(dataset: xr.Dataset, directory: Path) -> list[str]:
                  ("band_spectra", lambda: paper_figures.band_spectra(dataset))]
     named += [(name, lambda n=name: figure_of(dataset[n])) for name in names]
     named.append(("defects", lambda: defect_figure(dataset)))
+    stems = figure_stems([name for name, _ in named])
     blocks = []
     for name, draw in named:
         figure = draw()
         if figure is None:
             continue
         data = png_bytes(figure)
-        write_bytes_atomic(directory / "figures" / f"{name}.png", data)
+        write_bytes_atomic(directory / "figures" / f"{stems[name]}.png", data)
         encoded = base64.b64encode(data).decode()
         caption = html.escape(dataset[name].attrs.get("long_name", name)
                               if name in dataset else CAPTIONS.get(name, name))

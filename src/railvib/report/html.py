@@ -21,8 +21,8 @@ import xarray as xr
 from railvib.io import scenario_of, write_bytes_atomic, write_text_atomic
 from railvib.report import paper_figures
 from railvib.report.defect_figure import defect_figure
-from railvib.report.file_names import figure_stems
 from railvib.report.figures import figure_of, plottable, png_bytes
+from railvib.report.file_names import figure_stems
 from railvib.report.summary_html import (
     HEADLINE_COMPONENT,
     MM_PER_M,

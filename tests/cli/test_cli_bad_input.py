@@ -35,6 +35,21 @@ CASES = {
     "unknown key": (_set("analysis.sped", 8.0),
                     "analysis.sped = 8: is not a known key; allowed here: contributions, "),
     "wrong type": (_set("analysis.speed", "fast"), "analysis.speed = 'fast' [m/s]: must be a number"),
+    "speed true": (_set("analysis.speed", True),
+                   "analysis.speed = True [m/s]: must be a number (like 8.3, not in quotes; "
+                   "true/false is not a number)"),
+    "speed in quotes": (_set("analysis.speed", "8.3"),
+                        "analysis.speed = '8.3' [m/s]: must be a number (like 8.3, not in quotes"),
+    "receiver x in quotes": (_set("receivers.0.x", "2.725"),
+                             "receivers[0].x = '2.725' [m]: must be a number (like 8.3, "),
+    "soil density false": (_set("soil", {"layers": [{**SOFT, "density": False}]}),
+                           "soil.layers[0].density = False [kg/m^3]: must be a number"),
+    "vehicle parameter in quotes": (_set("vehicle.parameters", {"bogie_mass": "2000"}),
+                                    "vehicle.parameters.bogie_mass = '2000'"),
+    "figures yes": (_set("output", {"figures": "yes"}),
+                    "output.figures = 'yes': must be true or false (not in quotes, not a number)"),
+    "report 1": (_set("output", {"report": 1}),
+                 "output.report = 1: must be true or false (not in quotes, not a number)"),
     "missing required field": (_set("analysis.speed", _DELETE),
                                "analysis.speed [m/s]: is required but missing"),
     "missing section": (_set("soil", _DELETE), "soil: is required but missing"),
@@ -160,3 +175,14 @@ def test_the_installed_script_prints_no_traceback(tmp_path):
                              capture_output=True, text=True, timeout=120)
     assert process.returncode == 2
     assert process.stderr == "error: analysis.speed = -3 [m/s]: must be > 0\n"
+
+
+def test_whole_numbers_are_numbers(tmp_path):
+    """Strict types still take an integer where a number is asked (speed = 8 is 8 m/s)."""
+    data = copy.deepcopy(DEFAULT_DATA)
+    data["analysis"]["speed"] = 8
+    data["receivers"][0]["x"] = 3
+    path = tmp_path / "scenario.toml"
+    path.write_text(tomli_w.dumps(data))
+    code, _, stderr = _run(["validate", str(path)], tmp_path)
+    assert code == 0, stderr

@@ -23,10 +23,12 @@ from railvib.quantities import Quantity, quantity_of
 
 class Section(BaseModel):
     """Base of every scenario section: unknown keys are errors, values are validated on
-    assignment, numbers stay numbers (no silent string-to-float coercion)."""
+    assignment, and types are strict (pydantic strict mode): a number field takes a number only
+    (an integer where a float is asked), never a bool (``speed = true`` is not 1 m/s) or a text
+    (``"8.3"``); a true/false field takes true or false only, never ``"yes"`` or 1."""
 
     model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False,
-                              use_attribute_docstrings=False)
+                              strict=True, use_attribute_docstrings=False)
 
 
 def quantity(default: Any = ..., *, unit: str, description: str, **constraints: Any) -> Any:

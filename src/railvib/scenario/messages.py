@@ -18,7 +18,9 @@ _BOUNDS = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<",
            "less_than_equal": "<="}
 _BOUND_KEYS = {"greater_than": "gt", "greater_than_equal": "ge", "less_than": "lt",
                "less_than_equal": "le"}
-_TYPE_WORDS = {"float": "a number", "int": "a whole number", "bool": "true or false",
+_TYPE_WORDS = {"float": "a number (like 8.3, not in quotes; true/false is not a number)",
+               "int": "a whole number (like 3, not in quotes; true/false is not a number)",
+               "bool": "true or false (not in quotes, not a number)",
                "string": "a text in quotes", "list": "a list [...]", "dict": "a table",
                "model": "a table", "model_attributes": "a table"}
 

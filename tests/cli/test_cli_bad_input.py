@@ -31,9 +31,35 @@ def _set(path: str, value):
 
 _DELETE = object()
 
+
+def _rename(path: str, new: str):
+    def change(d):
+        *parents, last = path.split(".")
+        for p in parents:
+            d = d[p]
+        d[new] = d.pop(last)
+    return change
+
 CASES = {
     "unknown key": (_set("analysis.sped", 8.0),
-                    "analysis.sped = 8: is not a known key; allowed here: contributions, "),
+                    "analysis.sped = 8: is not a known key (did you mean speed?); allowed here: "
+                    "contributions, "),
+    "misspelt key in place of a required one": (
+        _rename("analysis.speed", "sped"),
+        "analysis.sped = 8.33333: is not a known key (did you mean speed?); allowed here: "
+        "contributions, frequency_max, frequency_min, moving_period_length, rails, source_model, "
+        "speed, time_step, track_end, track_start (and 1 more error)"),
+    "unknown key with no near match": (_set("analysis.zzz", 1),
+                                       "analysis.zzz = 1: is not a known key; allowed here: "),
+    "title too long": (_set("title", "x" * 100_000),
+                       "title = '" + "x" * 76 + "...: must be a text of at most 200 characters "
+                       "(this one has 100000)"),
+    "receiver name too long": (_set("receivers.0.name", "r" * 41),
+                               "receivers[0].name = '" + "r" * 41 + "': must be a text of at most 40 "
+                               "characters (this one has 41)"),
+    "empty receiver name": (_set("receivers.0.name", ""),
+                            "receivers[0].name = '': must be a text of at least 1 character "
+                            "(this one has 0)"),
     "wrong type": (_set("analysis.speed", "fast"), "analysis.speed = 'fast' [m/s]: must be a number"),
     "speed true": (_set("analysis.speed", True),
                    "analysis.speed = True [m/s]: must be a number (like 8.3, not in quotes; "
@@ -186,3 +212,55 @@ def test_whole_numbers_are_numbers(tmp_path):
     path.write_text(tomli_w.dumps(data))
     code, _, stderr = _run(["validate", str(path)], tmp_path)
     assert code == 0, stderr
+
+
+def test_an_unknown_preset_name_lists_the_presets_of_every_kind(tmp_path):
+    from railvib.scenario import presets
+
+    code, _, stderr = _run(["library", "nosuch"], tmp_path)
+    assert code == 2 and len(stderr.strip().splitlines()) == 1
+    assert stderr.startswith("error: name = 'nosuch': must be a preset of the library (vehicle: ")
+    for kind in presets.KINDS:
+        assert f"{kind}: {', '.join(presets.preset_names(kind))}" in stderr
+
+
+@pytest.mark.parametrize("command", [["init", "{folder}/scenario.toml"],
+                                     ["schema", "-o", "{folder}/schema.json"]])
+def test_a_folder_that_cannot_be_written_is_named_not_the_temporary(command, tmp_path, monkeypatch):
+    """The target file is named (as mkstemp in a read-only folder fails, simulated: the tests may
+    run as root, whom a read-only folder does not stop)."""
+    import railvib.io.atomic as atomic
+
+    def refuse(*, prefix, suffix, dir):
+        raise PermissionError(13, "Permission denied", f"{dir}/{prefix}abc123{suffix}")
+
+    monkeypatch.setattr(atomic.tempfile, "mkstemp", refuse)
+    args = [a.format(folder=tmp_path) for a in command]
+    code, _, stderr = _run(args, tmp_path)
+    assert code == 2
+    assert stderr == f"error: {args[-1]}: Permission denied\n"
+
+
+def test_every_text_field_of_the_scenario_has_a_stated_length_limit():
+    from railvib.scenario import Scenario
+
+    def texts(node, path=""):
+        if isinstance(node, dict):
+            kinds = [node, *node.get("anyOf", [])]
+            if any(k.get("type") == "string" and "enum" not in k and "const" not in k
+                   for k in kinds):
+                yield path, node
+                return
+            for key, value in node.items():
+                yield from texts(value, f"{path}.{key}")
+        elif isinstance(node, list):
+            for i, value in enumerate(node):
+                yield from texts(value, f"{path}[{i}]")
+
+    found = list(texts(Scenario.model_json_schema()))
+    assert len(found) >= 8
+    for path, node in found:
+        limits = [k["maxLength"] for k in [node, *node.get("anyOf", [])] if "maxLength" in k]
+        assert limits, path
+        limit = limits[0]
+        assert f"(at most {limit} characters)" in node.get("description", ""), path

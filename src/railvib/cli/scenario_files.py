@@ -61,6 +61,7 @@ def library(
 ) -> None:
     """List the track types and the presets of the built-in library, one line each, or show one
     preset."""
+    from railvib.errors import InputError
     from railvib.scenario import presets
     from railvib.scenario.track import track_types
 
@@ -73,8 +74,11 @@ def library(
             typer.echo(f"{k:<8} {n:<{width}}  {description}")
         return
     kinds = [kind] if kind else [k for k in presets.KINDS if name in presets.preset_names(k)]
+    if not kinds and kind is not None:
+        presets.check_name(kind, name, field="name")
     if not kinds:
-        presets.check_name(kind or "track", name, field="name")
+        every = "; ".join(f"{k}: {', '.join(presets.preset_names(k))}" for k in presets.KINDS)
+        raise InputError("name", name, f"must be a preset of the library ({every})")
     _show_preset(kinds[0], name)
 
 

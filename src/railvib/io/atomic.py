@@ -3,7 +3,8 @@
 Every writer puts its bytes in a temporary file in the same folder (named ``.<name>.<random>.tmp``
 so it never looks like a result), flushes it to disk and renames it over the target with
 :func:`os.replace`, which is atomic on POSIX and Windows. A crash leaves at most a hidden
-temporary file; two processes writing the same target leave one complete file.
+temporary file; two processes writing the same target leave one complete file. An error
+writing names the target, never the temporary.
 """
 
 from __future__ import annotations
@@ -21,7 +22,10 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
     removed otherwise."""
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
-    handle, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        handle, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    except OSError as error:        # a read-only folder: name the file asked for, not the temporary
+        raise _naming(error, target) from None
     os.close(handle)
     temporary = Path(name)
     try:
@@ -30,9 +34,20 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
             os.fsync(stream.fileno())
         os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; results are for sharing
         os.replace(temporary, target)
+    except OSError as error:
+        temporary.unlink(missing_ok=True)
+        if error.filename is not None and Path(error.filename) == temporary:
+            raise _naming(error, target) from None
+        raise
     except BaseException:
         temporary.unlink(missing_ok=True)
         raise
+
+
+def _naming(error: OSError, target: Path) -> OSError:
+    """`error` about the file `target` (the hidden temporary is railvib's business, not the
+    user's); the same class, so that PermissionError stays PermissionError."""
+    return type(error)(error.errno, error.strerror or str(error), str(target))
 
 
 def _umask() -> int:

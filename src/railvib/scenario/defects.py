@@ -23,7 +23,7 @@ from railvib.contact import from_scenario, profiles
 from railvib.contact.wheel_flat import WheelFlat as WheelFlatModel
 from railvib.conventions import RAILS
 from railvib.errors import InputError
-from railvib.scenario.fields import Section, declared
+from railvib.scenario.fields import PATH_LENGTH, Section, declared, text
 
 Rails = Literal[tuple(RAILS)]
 """The values of a ``rails`` field: ``"both"`` or ``"one"``."""
@@ -126,8 +126,9 @@ class MeasuredProfile(_OnRails):
 
     position: float = declared(profiles.MeasuredProfile, "position")
     type: Literal["measured_profile"]
-    file: str = Field(description="CSV file with columns position [m], height [m] (z up positive "
-                                  "in the file, as measured), relative to the scenario file")
+    file: str = text(max_length=PATH_LENGTH,
+                     description="CSV file with columns position [m], height [m] (z up positive "
+                                 "in the file, as measured), relative to the scenario file")
 
 
 class Roughness(_Defect):

@@ -37,6 +37,24 @@ def quantity(default: Any = ..., *, unit: str, description: str, **constraints: 
                  json_schema_extra={"unit": unit}, **constraints)
 
 
+def text(default: Any = ..., *, max_length: int, description: str, min_length: int | None = None
+         ) -> Any:
+    """A pydantic ``Field`` for a text of at most `max_length` characters; the limit is stated in
+    the description (and the schema), and a longer text is refused with the limit."""
+    return Field(default, description=f"{description} (at most {max_length} characters)",
+                 max_length=max_length, min_length=min_length)
+
+
+TITLE_LENGTH = 200
+"""The longest title, in characters (it heads the report)."""
+DESCRIPTION_LENGTH = 4000
+"""The longest free-text description, in characters."""
+NAME_LENGTH = 64
+"""The longest preset name, in characters."""
+PATH_LENGTH = 1000
+"""The longest file path, in characters."""
+
+
 def declared(owner: type | Quantity, name: str | None = None, *, default: Any = dataclasses.MISSING,
              note: str = "") -> Any:
     """The pydantic ``Field`` of a quantity declared in a physics package: field `name` of the

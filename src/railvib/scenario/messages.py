@@ -6,6 +6,7 @@ unit and what is allowed, e.g. ``analysis.speed = 0 [m/s]: must be > 0``.
 
 from __future__ import annotations
 
+import difflib
 import typing
 from types import UnionType
 
@@ -27,12 +28,15 @@ _TYPE_WORDS = {"float": "a number (like 8.3, not in quotes; true/false is not a 
 
 def input_error(error: ValidationError, root: type[BaseModel], *, prefix: str = "",
                 renames: dict[str, str] | None = None) -> InputError:
-    """The first error of `error` as an :class:`InputError`, its field path from `root`.
+    """The first error of `error` as an :class:`InputError`, its field path from `root`; an
+    unknown key comes before the other errors.
 
     `renames` maps a leading path to the one the user wrote (``{"defect[0]": "defect"}`` when
     the scenario file gave a single ``[defect]`` table).
     """
     details = error.errors(include_url=False)
+    # an unknown key first: a misspelt key (sped) also makes the key it stands for missing
+    details.sort(key=lambda detail: detail["type"] != "extra_forbidden")
     result = _translate(details[0], root)
     for old, new in (renames or {}).items():
         if result.field == old or result.field.startswith((old + ".", old + "[")):
@@ -65,7 +69,9 @@ def _translate(detail: dict, root: type[BaseModel]) -> InputError:
     if kind == "extra_forbidden":
         parent = _walk(root, detail["loc"][:-1])[3]
         allowed = sorted(parent.model_fields) if parent is not None else []
-        return InputError(path, value, "is not a known key; allowed here: " + ", ".join(allowed))
+        nearest = difflib.get_close_matches(str(detail["loc"][-1]), allowed, n=1)
+        hint = f" (did you mean {nearest[0]}?)" if nearest else ""
+        return InputError(path, value, f"is not a known key{hint}; allowed here: " + ", ".join(allowed))
     if kind in _BOUNDS:
         bound = ctx.get(_BOUND_KEYS[kind])
         return InputError(path, value, f"must be {_BOUNDS[kind]} {_format_value(bound)}", unit=unit)
@@ -81,6 +87,12 @@ def _translate(detail: dict, root: type[BaseModel]) -> InputError:
         size = ctx.get("min_length") if kind == "too_short" else ctx.get("max_length")
         what = "at least" if kind == "too_short" else "at most"
         return InputError(path, value, f"must have {what} {size} item(s)", unit=unit)
+    if kind in ("string_too_short", "string_too_long"):
+        size = ctx.get("min_length") if kind == "string_too_short" else ctx.get("max_length")
+        what = "at least" if kind == "string_too_short" else "at most"
+        length = len(value) if isinstance(value, str) else "?"
+        return InputError(path, value, f"must be a text of {what} {size} character"
+                                       f"{'' if size == 1 else 's'} (this one has {length})", unit=unit)
     if kind == "finite_number":
         return InputError(path, value, "must be a finite number", unit=unit)
     for word, text in _TYPE_WORDS.items():

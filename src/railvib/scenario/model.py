@@ -17,7 +17,7 @@ from railvib.errors import InputError
 from railvib.scenario import presets
 from railvib.scenario.analysis import AnalysisSection, OutputSection
 from railvib.scenario.defects import Defect, defect_location
-from railvib.scenario.fields import Section
+from railvib.scenario.fields import DESCRIPTION_LENGTH, TITLE_LENGTH, Section, text
 from railvib.scenario.receivers import ReceiverSection
 from railvib.scenario.soil import SoilSection
 from railvib.scenario.track import TrackSection
@@ -28,8 +28,8 @@ from railvib.track_soil.sections import MIN_CLEARANCE, receiver_clearance
 class Scenario(Section):
     """A railvib scenario: what runs over which defect on which track and soil, observed where."""
 
-    title: str = Field("railvib scenario", max_length=200, description="title shown in reports")
-    description: str = Field("", description="free text shown in reports")
+    title: str = text("railvib scenario", max_length=TITLE_LENGTH, description="title shown in reports")
+    description: str = text("", max_length=DESCRIPTION_LENGTH, description="free text shown in reports")
     vehicle: VehicleSection = Field(description="the vehicle: a preset name or a table")
     track: TrackSection = Field(description="the track cross-section: a preset name or a table")
     soil: SoilSection = Field(description="the soil profile: a preset name or a table")

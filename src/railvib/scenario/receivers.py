@@ -2,17 +2,15 @@
 
 from __future__ import annotations
 
-from pydantic import Field
-
 from railvib.conventions import DEPTH
-from railvib.scenario.fields import Section, declared, quantity
+from railvib.scenario.fields import Section, declared, quantity, text
 
 
 class ReceiverSection(Section):
     """A receiver point; x from the track centre line, y along the track, z depth (0 = surface)."""
 
-    name: str | None = Field(None, min_length=1, max_length=40,
-                             description="label in tables and figures (default: its distance)")
+    name: str | None = text(None, min_length=1, max_length=40,
+                            description="label in tables and figures (default: its distance)")
     x: float = quantity(unit="m", description="transverse distance from the track centre line "
                                               "(x > 0: the side of the rail of a one-rail defect)")
     y: float = quantity(0.0, unit="m", description="position along the track (defect frame)")

@@ -11,7 +11,7 @@ import math
 from pydantic import Field, model_validator
 
 from railvib.errors import InputError
-from railvib.scenario.fields import Section, declared
+from railvib.scenario.fields import NAME_LENGTH, Section, declared, text
 from railvib.soil.layers import POISSON_RATIO, Layer, SoilProfile, compression_wave_velocity
 
 
@@ -62,8 +62,9 @@ class LayerSection(Section):
 class SoilSection(Section):
     """The soil: a preset name, or layers from the surface down to the halfspace."""
 
-    preset: str | None = Field(
-        None, description="name of a soil profile of the built-in library (railvib library)")
+    preset: str | None = text(
+        None, max_length=NAME_LENGTH,
+        description="name of a soil profile of the built-in library (railvib library)")
     layers: list[LayerSection] = Field(
         min_length=1, description="layers from the surface down; the last one is the halfspace")
 

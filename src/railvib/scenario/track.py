@@ -13,7 +13,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from railvib.errors import InputError
-from railvib.scenario.fields import Section, declared
+from railvib.scenario.fields import DESCRIPTION_LENGTH, NAME_LENGTH, Section, declared, text
 from railvib.track.support import Foundation
 from railvib.track_soil.sections import (
     BallastedTrack,
@@ -37,8 +37,10 @@ class FoundationSection(Section):
 
 
 class _RailFields(Section):
-    preset: str | None = Field(None, description="name of the library preset this track came from")
-    description: str | None = Field(None, description="free text describing the track")
+    preset: str | None = text(None, max_length=NAME_LENGTH,
+                              description="name of the library preset this track came from")
+    description: str | None = text(None, max_length=DESCRIPTION_LENGTH,
+                                   description="free text describing the track")
     rail_bending_stiffness: float = declared(BallastedTrack, "rail_bending_stiffness")
     rail_mass_per_length: float = declared(BallastedTrack, "rail_mass_per_length")
     rail_loss_factor: float = declared(BallastedTrack, "rail_loss_factor")

@@ -12,16 +12,18 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from railvib.errors import InputError
-from railvib.scenario.fields import Section
+from railvib.scenario.fields import NAME_LENGTH, PATH_LENGTH, Section, text
 
 
 class VehicleSection(Section):
     """The vehicle: a library preset or a layout file, a loading state, parameter overrides."""
 
-    preset: str | None = Field(
-        None, description="name of a vehicle of the built-in library (railvib library)")
-    file: str | None = Field(
-        None, description="path of a vehicle layout file (TOML), relative to the scenario file")
+    preset: str | None = text(
+        None, max_length=NAME_LENGTH,
+        description="name of a vehicle of the built-in library (railvib library)")
+    file: str | None = text(
+        None, max_length=PATH_LENGTH,
+        description="path of a vehicle layout file (TOML), relative to the scenario file")
     loading: Literal["empty", "normal", "crush"] = Field(
         "empty", description="loading state: passengers added to the car bodies")
     parameters: dict[str, float] = Field(

@@ -137,10 +137,12 @@ def report(
     Figure files are named by railvib (never by the file's variable names) inside the output
     folder; a file with absurd or non-finite numbers is refused."""
     from railvib.io import read_results
+    from railvib.io.output_folder import prepare_output_folder
     from railvib.io.plausibility import check_plausible
     from railvib.report import build_report
 
     dataset = read_results(results)
     check_plausible(dataset, results)
+    prepare_output_folder(output)
     path = build_report(dataset, output)
     out.print(f"wrote {path}")

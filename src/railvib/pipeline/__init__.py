@@ -77,7 +77,13 @@ def run_scenario(scenario: Scenario, output_directory: str | Path, *,
                  base_directory: str | Path | None = None,
                  on_step: Callable[[str, str], None] | None = None) -> xr.Dataset:
     """Run every step for `scenario`, write the outputs into `output_directory` and return the
-    results dataset. `on_step(name, description)` is called as each step starts."""
+    results dataset. `on_step(name, description)` is called as each step starts. The output
+    folder is checked writable first, and its stale temporaries removed
+    (:func:`~railvib.io.output_folder.prepare_output_folder`)."""
+    from railvib.io.output_folder import prepare_output_folder
+
+    prepare_output_folder(output_directory)
+
     def step(name: str) -> None:
         if on_step is not None:
             on_step(name, STEPS[name])

@@ -69,6 +69,7 @@ BAD_VALUES = {
     "NaN velocity": (np.nan, "m/s", "'velocity' = nan [m/s]"),
     "infinite velocity": (-np.inf, "m/s", "'velocity' = -inf [m/s]"),
     "infinite level": (np.inf, "dB re 1e-9 m/s", "'velocity' = inf [dB re 1e-9 m/s]"),
+    "NaN in a unit that is not a level": (np.nan, "dBm", "'velocity' = nan [dBm]"),
 }
 
 
@@ -93,6 +94,7 @@ def test_levels_may_be_nan_or_minus_infinity_and_values_up_to_the_bound(tmp_path
     force = 1e5 + 0 * TIME                                      # N
     force[5] = -MAX_MAGNITUDE
     results = _results(tmp_path / "results.nc", {"level": (level, "dB re 1e-9 m/s"),
+                                                 "vdb": (level, "VdB re 2.54e-8 m/s"),
                                                  "force": (force, "N")})
     code, stderr = _report(results, tmp_path / "report")
     assert code == 0, stderr

@@ -7,8 +7,9 @@ bad value and its unit:
 - a finite value of magnitude above :data:`MAX_MAGNITUDE` (in the variable's stored SI unit or
   dB; complex values by their real and imaginary parts). Every quantity railvib writes is far
   below it: forces ~1e5 N, velocities ~1e-3 m/s, frequencies ~1e3 Hz, stiffnesses ~1e10 N/m;
-- a value that is not finite (NaN, +inf or -inf), except in a level in dB (units starting with
-  ``dB``), where NaN and -inf are the level of a zero velocity (a component zero by symmetry).
+- a value that is not finite (NaN, +inf or -inf), except in a level in decibels (units whose
+  first word is ``dB`` or ``VdB``), where NaN and -inf are the level of a zero velocity (a
+  component zero by symmetry).
 """
 
 from __future__ import annotations
@@ -22,6 +23,8 @@ from railvib.errors import FileError
 
 MAX_MAGNITUDE = 1e12
 """The largest magnitude of a number in a results file (stored SI unit or dB)."""
+LEVEL_UNITS = ("dB", "VdB")
+"""First words of the units of levels in decibels (``dB re 1e-9 m/s``, ``VdB re 2.54e-8 m/s``)."""
 
 
 def check_plausible(dataset: xr.Dataset, source: str | Path) -> None:
@@ -33,7 +36,7 @@ def check_plausible(dataset: xr.Dataset, source: str | Path) -> None:
             continue
         parts = (values.real, values.imag) if values.dtype.kind == "c" else (values,)
         unit = str(variable.attrs.get("units", ""))
-        level = unit.startswith("dB")
+        level = unit.split(" ")[0] in LEVEL_UNITS
         for part in parts:
             part = part.astype(np.float64, copy=False)
             finite = np.isfinite(part)

@@ -23,16 +23,36 @@ from railvib.quantities import Quantity, quantity_of
 
 class Section(BaseModel):
     """Base of every scenario section: unknown keys are errors, values are validated on
-    assignment, numbers stay numbers (no silent string-to-float coercion)."""
+    assignment, and types are strict (pydantic strict mode): a number field takes a number only
+    (an integer where a float is asked), never a bool (``speed = true`` is not 1 m/s) or a text
+    (``"8.3"``); a true/false field takes true or false only, never ``"yes"`` or 1."""
 
     model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False,
-                              use_attribute_docstrings=False)
+                              strict=True, use_attribute_docstrings=False)
 
 
 def quantity(default: Any = ..., *, unit: str, description: str, **constraints: Any) -> Any:
     """A pydantic ``Field`` for a physical quantity in `unit` (SI; ``"-"`` for dimensionless)."""
     return Field(default, description=f"{description} [{unit}]",
                  json_schema_extra={"unit": unit}, **constraints)
+
+
+def text(default: Any = ..., *, max_length: int, description: str, min_length: int | None = None
+         ) -> Any:
+    """A pydantic ``Field`` for a text of at most `max_length` characters; the limit is stated in
+    the description (and the schema), and a longer text is refused with the limit."""
+    return Field(default, description=f"{description} (at most {max_length} characters)",
+                 max_length=max_length, min_length=min_length)
+
+
+TITLE_LENGTH = 200
+"""The longest title, in characters (it heads the report)."""
+DESCRIPTION_LENGTH = 4000
+"""The longest free-text description, in characters."""
+NAME_LENGTH = 64
+"""The longest preset name, in characters."""
+PATH_LENGTH = 1000
+"""The longest file path, in characters."""
 
 
 def declared(owner: type | Quantity, name: str | None = None, *, default: Any = dataclasses.MISSING,

@@ -112,19 +112,10 @@ def summary_table(results, *, component: str = "z") -> Table:
 
 def symmetry_lines(results) -> list[str]:
     """One line per component that is zero by symmetry at some receiver, naming them."""
-    from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
+    from railvib.io.summary import ZERO_BY_SYMMETRY, symmetry_zeros
 
-    if FLAG not in results:
-        return []
-    lines = []
-    for component in results["component"].values:
-        zero = results[FLAG].sel(component=component).values.astype(bool)
-        if zero.any():
-            where = ("every receiver" if zero.all() else
-                     ", ".join(str(r) for r in results["receiver"].values[zero]))
-            lines.append(f"{component}: {ZERO_BY_SYMMETRY} at {where} (a plane of symmetry of "
-                         "the track and the load): written as 0")
-    return lines
+    return [f"{component}: {ZERO_BY_SYMMETRY} at {where} (a plane of symmetry of the track and "
+            "the load): written as 0" for component, where in symmetry_zeros(results)]
 
 
 @handle_errors

@@ -35,6 +35,20 @@ def write_summary_csv(rows: Iterable[Mapping[str, object]], path: str | Path) ->
     return write_text_atomic(path, buffer.getvalue())
 
 
+def symmetry_zeros(dataset) -> list[tuple[str, str]]:
+    """``(component, where)`` for each component that is zero by symmetry at some receiver of
+    `dataset` (its :data:`FLAG` variable), `where` being "every receiver" or their names."""
+    if FLAG not in dataset:
+        return []
+    out = []
+    for component in dataset["component"].values:
+        zero = dataset[FLAG].sel(component=component).values.astype(bool)
+        if zero.any():
+            out.append((str(component), "every receiver" if zero.all() else
+                        ", ".join(str(r) for r in dataset["receiver"].values[zero])))
+    return out
+
+
 def summary_rows(dataset) -> list[dict[str, object]]:
     """One row per receiver (and component) with every scalar indicator of the dataset: the
     variables whose dimensions are ``(receiver,)`` or ``(receiver, component)``. A run with a

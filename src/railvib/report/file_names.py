@@ -1,7 +1,7 @@
 """File names of the report's figures, made by railvib and never taken from an input file.
 
 A results file names its variables; a figure used to be written to ``figures/<variable>.png``,
-so a variable named ``../../x`` or ``/tmp/x`` wrote outside the output folder. The stem of a
+so a variable named ``../../x`` or an absolute path wrote outside the output folder. The stem of a
 figure file is now the variable name reduced to the characters ``A-Z a-z 0-9 _ -`` (every other
 run of characters becomes one ``_``), at most :data:`MAX_STEM` characters, ``figure`` where
 nothing is left, and numbered (``_2``, ``_3`` ...) where two names reduce to the same stem. Such

@@ -291,17 +291,12 @@ def _rails(dataset: xr.Dataset) -> str:
 
 def _symmetry_lines(dataset: xr.Dataset) -> str:
     """One line per component zero by symmetry at some receiver, naming the receivers."""
-    from railvib.io.summary import FLAG, ZERO_BY_SYMMETRY
+    from railvib.io.summary import ZERO_BY_SYMMETRY, symmetry_zeros
 
-    if FLAG not in dataset or not dataset[FLAG].values.any():
+    lines = [f"{component}: {ZERO_BY_SYMMETRY} at {where}"
+             for component, where in symmetry_zeros(dataset)]
+    if not lines:
         return ""
-    lines = []
-    for component in dataset["component"].values:
-        zero = dataset[FLAG].sel(component=component).values.astype(bool)
-        if zero.any():
-            where = ("every receiver" if zero.all() else
-                     ", ".join(str(r) for r in dataset["receiver"].values[zero]))
-            lines.append(f"{component}: {ZERO_BY_SYMMETRY} at {where}")
     return ("<p class='note'>" + html.escape("; ".join(lines)) + " (a plane of symmetry of the "
             "track and the load: written as 0, levels in dB as NaN; see the appendix).</p>")
 
